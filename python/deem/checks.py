@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from numbers import Real
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -44,7 +45,8 @@ class Finding:
     Args:
         severity: ``"error"`` (refused by `deem.Simulation`), ``"warning"`` or ``"note"``.
         topic: what was checked: ``time_step``, ``frequency``, ``static_overlap``,
-            ``initial_overlap``, ``outside_walls``, ``preload``, ``free_particles``.
+            ``initial_overlap``, ``outside_walls``, ``preload``, ``free_particles``,
+            ``accuracy``.
         message: a sentence with the numbers.
     """
 
@@ -67,6 +69,7 @@ def check(scene: Scene) -> list[Finding]:
     else:
         findings += _time_step(grains)
         findings += _frequency(grains)
+        findings += _accuracy(grains)
     findings += _static_overlap(grains)
     findings += _initial_overlaps(grains)
     return sorted(findings, key=lambda f: SEVERITIES.index(f.severity))
@@ -208,6 +211,68 @@ def _time_step(grains: _Grains) -> list[Finding]:
             "time_step",
             f"dt = {_fmt(dt)} s is {dt / critical:.2g} of the critical step "
             f"{_fmt(critical)} s ({where})",
+        )
+    ]
+
+
+# The time-step error model of docs/accuracy.md (benchmarks/work_precision.py): the
+# relative error of tracked quantities (a grain's displacement and rotation, a pile's
+# U_ov, Phi_ov and dilation) over the first 0.5-1.5 s of shaking, against a run at a
+# much smaller step, is at most about ACCURACY_CONSTANT * dt / dt_crit. First order:
+# contacts that open and close (impacts, rolling, rattling grains) cost O(dt) per event.
+# The largest measured constant was 0.071 (the rolling, bouncing ellipse); contacts that
+# stay closed (rocking) converge at second order, 0.67 (dt / dt_crit)^2, below this for
+# dt <= 0.15 dt_crit.
+ACCURACY_CONSTANT = 0.1
+
+
+def expected_error(scene: Scene) -> float:
+    """Expected relative error [-] of displacements, rotations and dilation at the
+    scene's ``dt``: ``ACCURACY_CONSTANT * dt / critical_time_step(scene)``, the error
+    model measured in docs/accuracy.md. A chaotic assembly (a pile shaken for seconds)
+    diverges grain by grain whatever the step; this is the error before it does."""
+    return ACCURACY_CONSTANT * scene.dt / critical_time_step(scene)
+
+
+def round_down(value: float) -> float:
+    """The largest 1, 2 or 5 x 10^k at or below ``value`` (> 0).
+
+    >>> round_down(3.7e-5)
+    2e-05
+    """
+    exponent = math.floor(math.log10(value))
+    return max(m * 10.0**exponent for m in (1, 2, 5) if m * 10.0**exponent <= value * (1 + 1e-12))
+
+
+def time_step_for(scene: Scene, error: float = 1e-3) -> float:
+    """The time step [s] for a relative error ``error`` of displacements, rotations and
+    dilation (`expected_error`), rounded down to 1, 2 or 5 x 10^k, and never above the
+    resolved limit ``RESOLVED_FRACTION`` of the critical step that the check asks for.
+
+    >>> import deem
+    >>> scene = deem.builders.ellipse_on_slope(material=deem.Material.konagai1996(), dt=1e-4)
+    >>> time_step_for(scene, error=1e-3)
+    0.0002
+    """
+    if isinstance(error, bool) or not isinstance(error, Real) or not 0.0 < error < math.inf:
+        raise ValueError(f"time_step_for.error must be a finite number > 0, got {error!r}")
+    fraction = min(float(error) / ACCURACY_CONSTANT, RESOLVED_FRACTION)
+    return round_down(fraction * critical_time_step(scene))
+
+
+def _accuracy(grains: _Grains) -> list[Finding]:
+    """The expected error at the scene's dt, and the dt for 1e-3 (`time_step_for`)."""
+    dt, critical = grains.scene.dt, _stability(grains)[0]
+    error = ACCURACY_CONSTANT * dt / critical
+    better = round_down(min(1e-3 / ACCURACY_CONSTANT, RESOLVED_FRACTION) * critical)
+    return [
+        Finding(
+            "note",
+            "accuracy",
+            f"dt = {_fmt(dt)} s ({dt / critical:.2g} of the critical step): expected "
+            f"relative error of displacements, rotations and dilation about {error:.1g} "
+            f"(first order in dt; docs/accuracy.md); dt = {_fmt(better)} s for 1e-3 "
+            "(deem.checks.time_step_for)",
         )
     ]
 

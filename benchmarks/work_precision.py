@@ -1,0 +1,358 @@
+"""Work-precision diagram: the error of tracked quantities against wall time over a
+ladder of time steps, for the paper's single ellipse on a slope and for a small pile.
+
+    python benchmarks/work_precision.py --out out/work_precision
+    python benchmarks/work_precision.py --scenes ellipse ratchet --methods chord,perram-wertheim
+
+Each scene runs at every rung of a ladder of time steps (halving from the largest) and
+once at a reference step ``--refine`` times smaller than the smallest rung. The error of
+a quantity at a rung is its distance to the reference run's value over the quantity's
+scale (the ``scale`` column: a grain size, 1 rad, or the reference value itself); the
+observed order between successive rungs is ``log2(e_k / e_k+1)``, and a least-squares
+fit ``e = C (dt / dt_crit)^p`` over the rungs, with ``dt_crit`` the scene check's
+critical step (`deem.checks.critical_time_step`), gives the step for a target error.
+Wall time is that of `deem.Simulation.run` on one thread. Writes ``table.csv``,
+``table.md``, ``fits.csv``, ``fits.md`` and ``work_precision.png`` under ``--out``; the
+pile is deposited once and cached there (``pile.json``).
+
+The scenes (docs/accuracy.md says why these quantities and times):
+
+- ``ellipse``: Fig. 6: a 3:2 ellipse (a = 15, b = 10 mm) at its rest state on a 3:10
+  slope, Table 1 as printed (as examples/fig06_07_single_ellipse.py), shaken
+  horizontally by 1.97 t sin(2 pi 4 t) m/s^2. It rocks until its rolling threshold
+  (216 gal, t = 1.1 s), then rolls and tumbles. Tracked: its displacement along the
+  slope and its rotation (each over its reference value) at t = 1.0 s (rocking) and
+  1.5 s (rolling, with bounces); later the tumbling run diverges between time steps.
+- ``ratchet``: the same grain with mu = 10, shaken at 20 Hz up to 10 m/s^2 (t = 5.08 s):
+  it rocks without ever sliding or leaving the slope, so the error of its displacement
+  along the slope at the end is the ratchet of the tangential increment's staging
+  (issue 6). Tracked: that displacement [m] (over 1 mm).
+- ``pile``: 58 ellipses of model A's grains (`deem.builders.MODEL_A_GRAINS`) deposited
+  in a 20 cm box, preset material, shaken by 1.97 t sin(2 pi 5 t) m/s^2. Tracked:
+  U_ov and Phi_ov (over their reference values) and the dilation area_ratio - 1 (over
+  its reference value) at t = 0.25 and 0.5 s; by 1 s the grain-by-grain trajectories
+  have diverged between time steps (a pile is chaotic) and even these sums do not
+  converge.
+
+``--methods`` is the contact-method axis (``deem.Scene(contact_method=...)``); only
+``chord`` exists until that field lands, and asking for another says so.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import polars as pl
+
+import deem
+from deem import builders, checks
+
+SLOPE = 0.3
+UPSLOPE = np.array([1.0, SLOPE]) / math.hypot(1.0, SLOPE)
+RATE = 1.97  # m/s^3, the paper's growing sine
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """A tracked number: ``name`` at ``time`` [s], its error over ``scale``
+    (None: over the reference value)."""
+
+    name: str
+    time: float
+    scale: float | None
+
+
+@dataclass(frozen=True)
+class Case:
+    """A scene of the diagram.
+
+    Attributes:
+        name: the ``--scenes`` name.
+        build: the scene (any ``dt``; the ladder replaces it), given the out directory.
+        ladder: time steps [s], largest first.
+        duration: simulated time of a run [s].
+        quantities: what is tracked.
+        measure: the values of ``quantities`` from a run's result.
+    """
+
+    name: str
+    build: Callable[[Path], deem.Scene]
+    ladder: tuple[float, ...]
+    duration: float
+    quantities: tuple[Quantity, ...]
+    measure: Callable[[deem.Result, tuple[Quantity, ...]], list[float]]
+
+
+def _snapshot(result: deem.Result, t: float) -> dict:
+    """Particle 0's snapshot row nearest to ``t``."""
+    p = result.particles.filter(pl.col("id") == 0)
+    k = int(np.argmin(np.abs(p["time"].to_numpy() - t)))
+    return p.row(k, named=True)
+
+
+def _record(result: deem.Result, t: float) -> dict:
+    s = result.steps
+    k = int(np.argmin(np.abs(s["time"].to_numpy() - t)))
+    return s.row(k, named=True)
+
+
+def _grain_measure(result: deem.Result, quantities: tuple[Quantity, ...]) -> list[float]:
+    values = []
+    for q in quantities:
+        row = _snapshot(result, q.time)
+        if q.name.startswith("displacement"):
+            values.append(float(UPSLOPE @ (row["ux"], row["uy"])))
+        else:
+            values.append(float(row["rotation"]))
+    return values
+
+
+def _pile_measure(result: deem.Result, quantities: tuple[Quantity, ...]) -> list[float]:
+    values = []
+    for q in quantities:
+        row = _record(result, q.time)
+        values.append(row["area_ratio"] - 1.0 if q.name == "dilation" else row[q.name])
+    return values
+
+
+def ellipse_scene(_: Path, friction: float = 1.0, frequency: float = 4.0) -> deem.Scene:
+    """The Fig. 6 grain, Table 1 as printed, shaken at ``frequency``."""
+    material = dataclasses.replace(deem.Material.konagai1996(), friction=friction)
+    return builders.ellipse_on_slope(
+        0.015,
+        0.010,
+        SLOPE,
+        material=material,
+        dt=1e-4,
+        excitation=deem.GrowingSine(RATE, frequency, (1.0, 0.0)),
+    )
+
+
+def pile_scene(out: Path) -> deem.Scene:
+    """58 ellipses deposited in a 20 cm box (cached in ``out/pile.json``), shaken."""
+    path = out / "pile.json"
+    if not path.exists():
+        builders.deposit(builders.MODEL_A_GRAINS, width=0.2, depth=0.1, seed=1).save(path)
+    return deem.Scene.load(path).replace(excitation=deem.GrowingSine(RATE, 5.0, (1.0, 0.0)))
+
+
+CASES = {
+    "ellipse": Case(
+        "ellipse",
+        ellipse_scene,
+        (4e-4, 2e-4, 1e-4, 5e-5, 2.5e-5),
+        1.5,
+        (
+            Quantity("displacement (rocking)", 1.0, None),
+            Quantity("rotation (rocking)", 1.0, None),
+            Quantity("displacement (rolling)", 1.5, None),
+            Quantity("rotation (rolling)", 1.5, None),
+        ),
+        _grain_measure,
+    ),
+    "ratchet": Case(
+        "ratchet",
+        lambda out: ellipse_scene(out, friction=10.0, frequency=20.0),
+        (4e-4, 2e-4, 1e-4, 5e-5, 2.5e-5),
+        10.0 / RATE,
+        (Quantity("displacement (ratchet)", 10.0 / RATE, 1e-3),),
+        _grain_measure,
+    ),
+    "pile": Case(
+        "pile",
+        pile_scene,
+        (8e-5, 4e-5, 2e-5, 1e-5, 5e-6),
+        0.5,
+        (
+            Quantity("u_ov", 0.25, None),
+            Quantity("phi_ov", 0.25, None),
+            Quantity("dilation", 0.25, None),
+            Quantity("u_ov", 0.5, None),
+            Quantity("phi_ov", 0.5, None),
+            Quantity("dilation", 0.5, None),
+        ),
+        _pile_measure,
+    ),
+}
+
+
+def with_method(scene: deem.Scene, method: str) -> deem.Scene:
+    """``scene`` with contact method ``method``; a clear error while deem has only one."""
+    if "contact_method" not in {f.name for f in dataclasses.fields(deem.Scene)}:
+        if method == "chord":
+            return scene
+        raise SystemExit(
+            f"--methods {method}: this deem has no deem.Scene(contact_method=...) yet "
+            "(only the paper's chord method); run with --methods chord"
+        )
+    return scene.replace(contact_method=method)
+
+
+def run(scene: deem.Scene, case: Case, dt: float) -> tuple[list[float], float, int]:
+    """Values of ``case``'s quantities at step ``dt``, the wall time of the run [s] and
+    its step count."""
+    scene = scene.replace(dt=dt)
+    sim = deem.Simulation(scene, threads=1)
+    started = time.perf_counter()
+    result = sim.run(case.duration, record_every=0.01, particles_every=0.05, progress=False)
+    wall = time.perf_counter() - started
+    return case.measure(result, case.quantities), wall, sim.step
+
+
+def ladder_table(case: Case, method: str, out: Path, refine: int) -> pl.DataFrame:
+    """One row per rung and quantity: dt, dt / dt_crit, value, reference, error, wall."""
+    scene = with_method(case.build(out), method)
+    critical = checks.critical_time_step(scene)
+    reference, ref_wall, _ = run(scene, case, case.ladder[-1] / refine)
+    print(
+        f"{case.name} / {method}: reference at dt = {case.ladder[-1] / refine:.3g} s "
+        f"in {ref_wall:.1f} s"
+    )
+    rows = []
+    for dt in case.ladder:
+        values, wall, steps = run(scene, case, dt)
+        for q, value, ref in zip(case.quantities, values, reference, strict=True):
+            scale = q.scale if q.scale is not None else abs(ref)
+            rows.append(
+                {
+                    "scene": case.name,
+                    "method": method,
+                    "quantity": q.name,
+                    "time": q.time,
+                    "dt": dt,
+                    "dt_over_critical": dt / critical,
+                    "value": value,
+                    "reference": ref,
+                    "scale": scale,
+                    "error": abs(value - ref) / scale,
+                    "wall": wall,
+                    "steps": steps,
+                    "reference_dt": case.ladder[-1] / refine,
+                }
+            )
+        print(f"  dt = {dt:.3g} s: {wall:.2f} s wall")
+    table = pl.DataFrame(rows)
+    # Observed order between this rung and the next smaller one.
+    return table.sort("quantity", "time", "dt", descending=[False, False, True]).with_columns(
+        (pl.col("error") / pl.col("error").shift(-1))
+        .log(2.0)
+        .over("quantity", "time")
+        .alias("order")
+    )
+
+
+def fits(table: pl.DataFrame) -> pl.DataFrame:
+    """``e = C (dt / dt_crit)^p`` by least squares in log-log per quantity, and the
+    ``dt / dt_crit`` that gives errors of 1e-2, 1e-3 and 1e-4."""
+    rows = []
+    keys = table.select("scene", "method", "quantity", "time").unique(maintain_order=True)
+    for key in keys.iter_rows(named=True):
+        part = table.filter(**key).filter(pl.col("error") > 0)
+        x, y = np.log(part["dt_over_critical"].to_numpy()), np.log(part["error"].to_numpy())
+        p, log_c = np.polyfit(x, y, 1)
+        row = {**key, "order": float(p), "constant": float(math.exp(log_c))}
+        for e in (1e-2, 1e-3, 1e-4):
+            row[f"dt_over_critical_for_{e:g}"] = float(math.exp((math.log(e) - log_c) / p))
+        rows.append(row)
+    return pl.DataFrame(rows)
+
+
+def plot(table: pl.DataFrame, path: Path) -> None:
+    """Error against wall time, one panel per scene, a line per quantity and method."""
+    scenes = table["scene"].unique(maintain_order=True).to_list()
+    fig, axes = plt.subplots(1, len(scenes), figsize=(5.5 * len(scenes), 4.5), squeeze=False)
+    for ax, scene in zip(axes[0], scenes, strict=True):
+        part = table.filter(pl.col("scene") == scene)
+        keys = part.select("method", "quantity", "time").unique(maintain_order=True)
+        for key in keys.iter_rows(named=True):
+            line = part.filter(**key).sort("dt", descending=True)
+            order = line["order"].drop_nulls().drop_nans()
+            label = f"{key['quantity']} at {key['time']:g} s [{key['method']}]"
+            if order.len():
+                label += f", order {order.median():.1f}"
+            ax.loglog(line["wall"], line["error"], "o-", label=label)
+            for w, e, dt in zip(line["wall"], line["error"], line["dt"], strict=True):
+                ax.annotate(
+                    f"{dt:.2g}", (w, e), fontsize=6, xytext=(3, 3), textcoords="offset points"
+                )
+        ax.set_xlabel("wall time [s] (1 thread)")
+        ax.set_ylabel("error / scale (docs/accuracy.md)")
+        ax.set_title(scene)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=6)
+    fig.suptitle("deem work-precision: error against a reference run, labels: dt [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def markdown(table: pl.DataFrame, columns: list[str]) -> str:
+    def cell(v) -> str:
+        if v is None or (isinstance(v, float) and not math.isfinite(v)):
+            return "-"
+        return f"{v:.3g}" if isinstance(v, float) else str(v)
+
+    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    lines += [
+        "| " + " | ".join(cell(r[c]) for c in columns) + " |" for r in table.iter_rows(named=True)
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", type=Path, default=Path("out/work_precision"))
+    parser.add_argument("--scenes", nargs="+", choices=list(CASES), default=list(CASES))
+    parser.add_argument("--methods", default="chord", help="comma-separated contact methods")
+    parser.add_argument(
+        "--refine", type=int, default=8, help="reference dt = smallest rung / this (default 8)"
+    )
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+    tables = [
+        ladder_table(CASES[name], method, args.out, args.refine)
+        for name in args.scenes
+        for method in methods
+    ]
+    table = pl.concat(tables)
+    fitted = fits(table)
+    table.write_csv(args.out / "table.csv")
+    fitted.write_csv(args.out / "fits.csv")
+    (args.out / "table.md").write_text(
+        markdown(
+            table,
+            [
+                "scene",
+                "method",
+                "quantity",
+                "time",
+                "dt",
+                "dt_over_critical",
+                "error",
+                "order",
+                "wall",
+            ],
+        )
+    )
+    (args.out / "fits.md").write_text(markdown(fitted, fitted.columns))
+    plot(table, args.out / "work_precision.png")
+    with pl.Config(tbl_rows=-1, tbl_cols=-1, tbl_width_chars=250, float_precision=4):
+        print(table.select("scene", "method", "quantity", "time", "dt", "error", "order", "wall"))
+        print(fitted)
+    print(f"wrote {args.out}/{{table.csv,table.md,fits.csv,fits.md,work_precision.png}}")
+
+
+if __name__ == "__main__":
+    main()
