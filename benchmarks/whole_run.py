@@ -3,14 +3,16 @@ time, at dt = 1e-4 s and at the step their preset needs, on 1 and 2 threads.
 
     python benchmarks/whole_run.py --out out/whole_run [--duration 2] [--threads 1 2]
 
-The models are built once (`deem.builders.model_a` / `model_b`, about 40 s and 10 s)
-and cached as ``model_a.json`` / ``model_b.json`` under ``--out``. Each run starts from
-the built state under the growing sine ``--rate`` t sin(2 pi ``--frequency`` t) m/s^2,
-horizontal, records every 0.01 s, and is timed around `deem.Simulation.run` alone;
-ns per particle-step counts all 500 grains (the bonded base too), and the 20 s wall
-time is extrapolated from it (issue 6's target: model A for 20 s at dt = 1e-4 s in
-under 30 s). A step the scene check refuses (above the critical step) is reported as
-refused, not run. Writes ``table.csv``, ``table.md`` and ``whole_run.png``.
+The models are built once (`deem.builders.model_a` / `model_b`, 20-40 s each) and
+cached as ``model_a.json`` / ``model_b.json`` under ``--out``. Each run starts from the
+built state under the growing sine ``--rate`` t sin(2 pi ``--frequency`` t) m/s^2,
+horizontal, records every 0.01 s, and is timed around `deem.Simulation.run` alone.
+ns per particle-step counts all 500 grains (the bonded base too), in wall time and in
+the process's CPU time over all threads (on a shared machine the CPU figure is what an
+idle core would take); the 20 s wall time is extrapolated from the wall figure (issue
+6's target: model A for 20 s at dt = 1e-4 s in under 30 s). A step the scene check
+refuses (above the critical step) is reported as refused, not run. Writes
+``table.csv``, ``table.md`` and ``whole_run.png``.
 """
 
 from __future__ import annotations
@@ -66,6 +68,13 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--models", nargs="+", choices=list(MODELS), default=list(MODELS))
     parser.add_argument("--duration", type=float, default=2.0, help="shaking time [s]")
     parser.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    parser.add_argument(
+        "--dt",
+        type=float,
+        nargs="+",
+        default=None,
+        help="steps [s] (default 1e-4 and the preset's)",
+    )
     parser.add_argument("--frequency", type=float, default=5.0, help="[Hz]")
     parser.add_argument("--rate", type=float, default=1.97, help="[m/s^3]")
     args = parser.parse_args(argv)
@@ -76,7 +85,7 @@ def main(argv: list[str] | None = None) -> None:
         built = model(name, args.out)
         shaken = built.replace(excitation=deem.GrowingSine(args.rate, args.frequency, (1.0, 0.0)))
         critical = checks.critical_time_step(shaken)
-        for dt in sorted({FIXED_DT, built.dt}, reverse=True):
+        for dt in sorted(set(args.dt or (FIXED_DT, built.dt)), reverse=True):
             scene = shaken.replace(dt=dt)
             errors = [f for f in scene.check() if f.severity == "error"]
             for threads in args.threads:
@@ -94,9 +103,16 @@ def main(argv: list[str] | None = None) -> None:
                     rows.append(row)
                     print(f"model {name}, dt = {dt:g}: refused ({errors[0].message})")
                     break
-                row |= timed_run(scene, args.duration, threads)
+                try:
+                    row |= timed_run(scene, args.duration, threads)
+                except deem.UnstableError as error:
+                    row["status"] = f"unstable: {error}"
+                    rows.append(row)
+                    print(f"model {name}, dt = {dt:g}: {row['status']}")
+                    break
                 particle_steps = row["steps"] * row["particles"]
                 row["ns_per_particle_step"] = row["wall"] / particle_steps * 1e9
+                row["cpu_ns_per_particle_step"] = row["cpu"] / particle_steps * 1e9
                 row["particle_steps_per_s"] = particle_steps / row["wall"]
                 row["wall_for_20_s"] = row["wall"] * TARGET_TIME / args.duration
                 row["load_average"] = os.getloadavg()[0]
@@ -118,6 +134,7 @@ def main(argv: list[str] | None = None) -> None:
             "duration",
             "wall",
             "ns_per_particle_step",
+            "cpu_ns_per_particle_step",
             "particle_steps_per_s",
             "wall_for_20_s",
             "load_average",

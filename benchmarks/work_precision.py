@@ -26,7 +26,7 @@ The scenes (docs/accuracy.md says why these quantities and times):
 - ``ratchet``: the same grain with mu = 10, shaken at 20 Hz up to 10 m/s^2 (t = 5.08 s):
   it rocks without ever sliding or leaving the slope, so the error of its displacement
   along the slope at the end is the ratchet of the tangential increment's staging
-  (issue 6). Tracked: that displacement [m] (over 1 mm).
+  (issue 6). Tracked: that displacement at t = 5.05 s (9.95 m/s^2), over 1 mm.
 - ``pile``: 58 ellipses of model A's grains (`deem.builders.MODEL_A_GRAINS`) deposited
   in a 20 cm box, preset material, shaken by 1.97 t sin(2 pi 5 t) m/s^2. Tracked:
   U_ov and Phi_ov (over their reference values) and the dilation area_ratio - 1 (over
@@ -166,7 +166,7 @@ CASES = {
         lambda out: ellipse_scene(out, friction=10.0, frequency=20.0),
         (4e-4, 2e-4, 1e-4, 5e-5, 2.5e-5),
         10.0 / RATE,
-        (Quantity("displacement (ratchet)", 10.0 / RATE, 1e-3),),
+        (Quantity("displacement (ratchet)", 5.05, 1e-3),),
         _grain_measure,
     ),
     "pile": Case(
@@ -277,10 +277,10 @@ def plot(table: pl.DataFrame, path: Path) -> None:
         keys = part.select("method", "quantity", "time").unique(maintain_order=True)
         for key in keys.iter_rows(named=True):
             line = part.filter(**key).sort("dt", descending=True)
-            order = line["order"].drop_nulls().drop_nans()
             label = f"{key['quantity']} at {key['time']:g} s [{key['method']}]"
-            if order.len():
-                label += f", order {order.median():.1f}"
+            fitted = fits(line)
+            if fitted.height:
+                label += f", fitted order {fitted['order'][0]:.1f}"
             ax.loglog(line["wall"], line["error"], "o-", label=label)
             for w, e, dt in zip(line["wall"], line["error"], line["dt"], strict=True):
                 ax.annotate(

@@ -6,6 +6,7 @@ The project's tests never depend on LAMMPS: the LAMMPS runs skip with a message 
 is missing (Debian: `apt-get install lammps`).
 """
 
+import dataclasses
 import math
 import sys
 from pathlib import Path
@@ -15,6 +16,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks" / "lammps"))
 
+import deem_side
 import lammps_harness as lh
 
 needs_lammps = pytest.mark.skipif(
@@ -279,3 +281,97 @@ def test_collision_sequence_matches_independent_law(tmp_path, material, sliding)
     np.testing.assert_allclose(run.position, x, rtol=0, atol=1e-11 * 0.023)
     np.testing.assert_allclose(run.velocity, v, rtol=0, atol=1e-11 * 1.0)
     np.testing.assert_allclose(run.omega, w, rtol=0, atol=1e-11 * 40.0)
+
+
+# --- deem against LAMMPS ----------------------------------------------------------------
+
+needs_deem = pytest.mark.skipif(
+    not deem_side.available(), reason="deem's extension is not built (make install)"
+)
+SPAN, SPIN = 0.023, 40.0  # scales of the sequence's positions [m] and spins [rad/s]
+
+
+def deem_minus_lammps(workdir, material, dt, steps):
+    """deem's state after ``steps`` steps of the collision sequence minus LAMMPS's, and
+    deem's own state, both scaled: positions over SPAN, velocities in m/s, spins over
+    SPIN."""
+    pile = collision_pile()
+    run = lh.simulate(
+        workdir,
+        pile,
+        material,
+        gravity=GRAVITY,
+        dt=dt,
+        steps=steps,
+        shaking=SHAKING,
+        dump_every=steps,
+    )
+    d = deem_side.simulate(pile, material, gravity=GRAVITY, dt=dt, steps=steps, shaking=SHAKING)
+
+    def scaled(x, v, w):
+        return np.concatenate([x.ravel() / SPAN, v.ravel(), w / SPIN])
+
+    mine = scaled(d.position, d.velocity, d.omega)
+    return mine - scaled(run.position[-1], run.velocity[-1], run.omega[-1]), mine
+
+
+def halvings(tmp_path, material, rungs):
+    """`deem_minus_lammps` over the same 0.07 s at DT / 2^k for k in ``rungs``."""
+    return [deem_minus_lammps(tmp_path / f"dt{k}", material, DT / 2**k, 700 * 2**k) for k in rungs]
+
+
+@needs_lammps
+@needs_deem
+def test_deem_matches_lammps_where_the_staging_coincides(tmp_path):
+    # Springs alone (no dashpots, mu = 0, so no tangential force and no torque): both codes
+    # are plain velocity Verlet on the same forces, and differ only in the order of the
+    # floating-point sums. One rounding per step of a state of scale 1 is 1.1e-16; 700
+    # steps add up to 8e-14 even if every rounding had the same sign, and the three
+    # collisions of the sequence amplify a perturbation by far less than 100 (measured:
+    # 1.3e-15 m/s, 4.5e-15 of SPIN, 3e-16 of SPAN). 1e-11 bounds that with room, and is
+    # 1e7 below the first staging difference (the normal dashpot, next test: 3e-4).
+    law = lh.Material(MATERIAL.density, 3.0e4, 1.0e4, 0.0, 0.0, 0.0)
+    difference, _ = deem_minus_lammps(tmp_path, law, DT, 700)
+    assert np.abs(difference).max() < 1e-11, np.abs(difference).max()
+
+
+@needs_lammps
+@needs_deem
+def test_dashpot_staging_difference_is_first_order(tmp_path):
+    # The normal dashpot alone (c_t = 0, mu = 0). LAMMPS's dashpot takes the half-step
+    # velocity v(t + dt/2); deem's the predicted end-of-step velocity
+    # v(t + dt/2) + dt/2 a(t) (benchmarks/lammps/README.md). The forces differ by
+    # c_n dt/2 a at every step of a contact, with the sign of a over an impact, so the
+    # outcomes differ by O(dt): the difference must halve with each halving of dt.
+    # (Measured: 3.1e-4, 1.5e-4, 7.3e-5, 3.6e-5 of the scales at DT .. DT/8, ratios
+    # 2.07, 2.03, 2.02. Each code alone also converges at first order here: an impact
+    # switches the dashpot on within a step, an O(dt) error in the impulse.)
+    law = dataclasses.replace(MATERIAL, tangential_damping=0.0, friction=0.0)
+    runs = halvings(tmp_path, law, range(4))
+    size = [np.abs(d).max() for d, _ in runs]
+    ratios = [a / b for a, b in zip(size, size[1:])]
+    assert 1e-5 < size[-1] < size[0] < 1e-3, size
+    assert all(1.8 < r < 2.3 for r in ratios), (size, ratios)
+
+
+@pytest.mark.slow
+@needs_lammps
+@needs_deem
+def test_full_law_difference_is_a_model_part_and_a_first_order_part(tmp_path):
+    # Dashpots and friction (the sequence slides). Besides the dashpot's staging (first
+    # order, above), deem and LAMMPS differ in two rules that do not depend on dt: the
+    # slip velocity's lever arm (LAMMPS: the full radius; deem: to the contact point) and
+    # the reset of a capped spring (LAMMPS: capped force plus dashpot; deem: capped
+    # force), and in a staging one, the tangential increment on a contact's first step
+    # (LAMMPS: v_t dt; deem: none), O(dt) per contact event. So the difference tends to a
+    # constant, 0.055 of the scales (measured), and its change between rungs shrinks at
+    # first order: measured 7.1e-3, 3.5e-3, 2.3e-3, 8.7e-4 from DT/2 to DT/32, an order of
+    # 1.01 over the three halvings (single ratios 1.5-2.7: sliding starts and stops).
+    # DT itself is left out: there the sequence's sliding events differ.
+    runs = halvings(tmp_path, MATERIAL, range(1, 6))
+    limit = np.abs(runs[-1][0]).max()
+    changes = [np.abs(a - b).max() for (a, _), (b, _) in zip(runs, runs[1:])]
+    order = math.log2(changes[0] / changes[-1]) / (len(changes) - 1)
+    assert 0.04 < limit < 0.07, limit
+    assert changes[-1] < 0.05 * limit, (changes, limit)
+    assert 0.8 < order < 1.25, (changes, order)
