@@ -11,7 +11,8 @@ scale (the ``scale`` column: a grain size, 1 rad, or the reference value itself)
 observed order between successive rungs is ``log2(e_k / e_k+1)``, and a least-squares
 fit ``e = C (dt / dt_crit)^p`` over the rungs, with ``dt_crit`` the scene check's
 critical step (`deem.checks.critical_time_step`), gives the step for a target error.
-Wall time is that of `deem.Simulation.run` on one thread. Writes ``table.csv``,
+Wall time is that of `deem.Simulation.run` on one thread (the fastest of three runs
+where a run takes under 1 s). Writes ``table.csv``,
 ``table.md``, ``fits.csv``, ``fits.md`` and ``work_precision.png`` under ``--out``; the
 pile is deposited once and cached there (``pile.json``).
 
@@ -203,11 +204,15 @@ def run(scene: deem.Scene, case: Case, dt: float) -> tuple[list[float], float, i
     """Values of ``case``'s quantities at step ``dt``, the wall time of the run [s] and
     its step count."""
     scene = scene.replace(dt=dt)
-    sim = deem.Simulation(scene, threads=1)
-    started = time.perf_counter()
-    result = sim.run(case.duration, record_every=0.01, particles_every=0.05, progress=False)
-    wall = time.perf_counter() - started
-    return case.measure(result, case.quantities), wall, sim.step
+    walls = []
+    # Runs under a second are repeated (three in all) and the fastest kept: on a shared
+    # machine a single short run's time is mostly noise.
+    while not walls or (len(walls) < 3 and max(walls) < 1.0):
+        sim = deem.Simulation(scene, threads=1)
+        started = time.perf_counter()
+        result = sim.run(case.duration, record_every=0.01, particles_every=0.05, progress=False)
+        walls.append(time.perf_counter() - started)
+    return case.measure(result, case.quantities), min(walls), sim.step
 
 
 def ladder_table(case: Case, method: str, out: Path, refine: int) -> pl.DataFrame:
@@ -269,10 +274,11 @@ def fits(table: pl.DataFrame) -> pl.DataFrame:
 
 
 def plot(table: pl.DataFrame, path: Path) -> None:
-    """Error against wall time, one panel per scene, a line per quantity and method."""
+    """Error against wall time (top) and against dt / dt_crit (bottom), one column per
+    scene, a line per quantity and method."""
     scenes = table["scene"].unique(maintain_order=True).to_list()
-    fig, axes = plt.subplots(1, len(scenes), figsize=(5.5 * len(scenes), 4.5), squeeze=False)
-    for ax, scene in zip(axes[0], scenes, strict=True):
+    fig, axes = plt.subplots(2, len(scenes), figsize=(5.5 * len(scenes), 8.5), squeeze=False)
+    for column, scene in enumerate(scenes):
         part = table.filter(pl.col("scene") == scene)
         keys = part.select("method", "quantity", "time").unique(maintain_order=True)
         for key in keys.iter_rows(named=True):
@@ -281,17 +287,20 @@ def plot(table: pl.DataFrame, path: Path) -> None:
             fitted = fits(line)
             if fitted.height:
                 label += f", fitted order {fitted['order'][0]:.1f}"
-            ax.loglog(line["wall"], line["error"], "o-", label=label)
+            for ax, x in zip(axes[:, column], ("wall", "dt_over_critical"), strict=True):
+                ax.loglog(line[x], line["error"], "o-", label=label)
             for w, e, dt in zip(line["wall"], line["error"], line["dt"], strict=True):
-                ax.annotate(
+                axes[0, column].annotate(
                     f"{dt:.2g}", (w, e), fontsize=6, xytext=(3, 3), textcoords="offset points"
                 )
-        ax.set_xlabel("wall time [s] (1 thread)")
-        ax.set_ylabel("error / scale (docs/accuracy.md)")
-        ax.set_title(scene)
-        ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=6)
-    fig.suptitle("deem work-precision: error against a reference run, labels: dt [s]")
+        axes[0, column].set_xlabel("wall time [s] (1 thread; labels: dt [s])")
+        axes[1, column].set_xlabel("dt / critical step")
+        axes[0, column].set_title(scene)
+        for ax in axes[:, column]:
+            ax.set_ylabel("error / scale (docs/accuracy.md)")
+            ax.grid(alpha=0.3, which="both")
+        axes[0, column].legend(fontsize=6)
+    fig.suptitle("deem work-precision: error against a reference run")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

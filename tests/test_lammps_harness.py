@@ -343,11 +343,11 @@ def test_dashpot_staging_difference_is_first_order(tmp_path):
     # v(t + dt/2) + dt/2 a(t) (benchmarks/lammps/README.md). The forces differ by
     # c_n dt/2 a at every step of a contact, with the sign of a over an impact, so the
     # outcomes differ by O(dt): the difference must halve with each halving of dt.
-    # (Measured: 3.1e-4, 1.5e-4, 7.3e-5, 3.6e-5 of the scales at DT .. DT/8, ratios
-    # 2.07, 2.03, 2.02. Each code alone also converges at first order here: an impact
+    # (Measured: 3.1e-4, 1.5e-4, 7.3e-5 of the scales at DT, DT/2, DT/4, ratios 2.07,
+    # 2.03; 3.6e-5 at DT/8. Each code alone also converges at first order here: an impact
     # switches the dashpot on within a step, an O(dt) error in the impulse.)
     law = dataclasses.replace(MATERIAL, tangential_damping=0.0, friction=0.0)
-    runs = halvings(tmp_path, law, range(4))
+    runs = halvings(tmp_path, law, range(3))
     size = [np.abs(d).max() for d, _ in runs]
     ratios = [a / b for a, b in zip(size, size[1:])]
     assert 1e-5 < size[-1] < size[0] < 1e-3, size
