@@ -249,6 +249,9 @@ def time_step_for(scene: Scene, error: float = 1e-3) -> float:
     dilation (`expected_error`), rounded down to 1, 2 or 5 x 10^k, and never above the
     resolved limit ``RESOLVED_FRACTION`` of the critical step that the check asks for.
 
+    Raises:
+        ValueError: ``error`` is not a finite number > 0.
+
     >>> import deem
     >>> scene = deem.builders.ellipse_on_slope(material=deem.Material.konagai1996(), dt=1e-4)
     >>> time_step_for(scene, error=1e-3)
@@ -256,15 +259,19 @@ def time_step_for(scene: Scene, error: float = 1e-3) -> float:
     """
     if isinstance(error, bool) or not isinstance(error, Real) or not 0.0 < error < math.inf:
         raise ValueError(f"time_step_for.error must be a finite number > 0, got {error!r}")
-    fraction = min(float(error) / ACCURACY_CONSTANT, RESOLVED_FRACTION)
-    return round_down(fraction * critical_time_step(scene))
+    return _advised(critical_time_step(scene), float(error))
+
+
+def _advised(critical: float, error: float) -> float:
+    """`time_step_for` given the critical step [s]."""
+    return round_down(min(error / ACCURACY_CONSTANT, RESOLVED_FRACTION) * critical)
 
 
 def _accuracy(grains: _Grains) -> list[Finding]:
     """The expected error at the scene's dt, and the dt for 1e-3 (`time_step_for`)."""
     dt, critical = grains.scene.dt, _stability(grains)[0]
     error = ACCURACY_CONSTANT * dt / critical
-    better = round_down(min(1e-3 / ACCURACY_CONSTANT, RESOLVED_FRACTION) * critical)
+    better = _advised(critical, 1e-3)
     return [
         Finding(
             "note",
