@@ -102,6 +102,7 @@ class _Grains:
         gravity = np.asarray(scene.gravity)
         self.g = float(np.hypot(*gravity))
         self.up = -gravity / self.g if self.g > 0.0 else np.array([0.0, 1.0])
+        self._contacts: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def support(self, k: np.ndarray | slice, u: np.ndarray) -> np.ndarray:
         """Support function ``h_k(u)`` of grains ``k`` along unit vectors ``u`` [..., 2]."""
@@ -109,6 +110,22 @@ class _Grains:
         along = u[..., 0] * c + u[..., 1] * s
         across = -u[..., 0] * s + u[..., 1] * c
         return np.sqrt((self.a[k] * along) ** 2 + (self.b[k] * across) ** 2)
+
+    def contacts(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(i, j, status, overlap)`` of every pair the kernel tests at the start
+        (`contacts`; ``j >= n`` names wall ``j - n``), computed once."""
+        if self._contacts is None:
+            radius = np.maximum(self.a, self.b)
+            i, j = candidate_pairs(self.position, radius)
+            tested = self.free[i] | self.free[j]  # two bonded grains are never tested
+            i, j = i[tested], j[tested]
+            # Free grains against every wall (bonded ones never are).
+            free = np.flatnonzero(self.free)
+            walls = np.arange(len(self.wall_point))
+            i = np.concatenate([i, np.tile(free, walls.size)])
+            j = np.concatenate([j, np.repeat(self.n + walls, free.size)])
+            self._contacts = (i, j, *contacts(self, i, j))
+        return self._contacts
 
     def layers(self) -> tuple[int, float]:
         """Grain layers stacked along gravity, and the mean grain height along it."""
@@ -129,19 +146,38 @@ def critical_time_step(scene: Scene) -> float:
 
 
 def _stability(grains: _Grains) -> tuple[float, int, float]:
-    """Critical step, the grain that sets it, and its damping ratio.
+    """Critical step, the grain that sets it, and the damping ratio of its mode.
 
     Linearised, a contact is a spring ``k_n`` along the normal ``n`` and ``k_t`` along
     the tangent ``t`` at the contact point ``r`` (from the grain's center), and the
     point moves by ``v + omega x r``. Against a fixed body the squared frequencies are
-    the eigenvalues of ``K^1/2 G^T M^-1 G K^1/2`` with ``G = [(n, r x n), (t, r x t)]``:
-    ``q_nn = 1/m + (r x n)^2/I``, ``q_tt = 1/m + (r . n)^2/I``, ``q_nt = (r x n)(r . n)/I``.
-    For a disk ``r x n = 0`` and this gives ``max(k_n/m, 3 k_t/m)``; an elongated ellipse
-    adds the lever arm of the normal force (up to ``a - b``), the rotational mode that
-    makes it the tight one. Two free grains in contact add their matrices, so the
-    estimate is the sum of the two largest grain values. Damping lowers the limit of
-    central differences to ``2/omega (sqrt(1 + zeta^2) - zeta)`` (Belytschko, Liu & Moran,
-    Nonlinear Finite Elements, 2000, section 6.3).
+    the eigenvalues of ``S = K^1/2 Q K^1/2``, ``K = diag(k_n, k_t)``, ``Q = G M^-1 G^T``
+    with ``G = [(n, r x n), (t, r x t)]``: ``q_nn = 1/m + (r x n)^2/I``,
+    ``q_tt = 1/m + (r . n)^2/I``, ``q_nt = (r x n)(r . n)/I``. For a disk ``r x n = 0``
+    and this gives ``max(k_n/m, 3 k_t/m)``; an elongated ellipse adds the lever arm of
+    the normal force (up to ``a - b``), the rotational mode that makes it the tight one.
+    The largest over the boundary is the grain's ``lambda``.
+
+    Several contacts stiffen a grain. Split each grain's mass equally among its ``z``
+    contacts: a contact then sees masses ``m/z``, and the largest frequency of the whole
+    assembly is at most the largest of a single contact's (Irons' element eigenvalue
+    bound; Hughes, The Finite Element Method, 2000, section 9.2):
+    ``omega^2 <= z_i lambda_i + z_j lambda_j`` (the second term for a free grain only).
+    ``z`` counts the contacts the scene starts with (`contacts`, at least 1), and the
+    bound is never below two free grains in single contact, ``lambda_1 + lambda_2``. A
+    scene that packs later (a deposit starting loose) stiffens beyond it (see
+    docs/robustness.md).
+
+    Damping lowers the limit of central differences to
+    ``2/omega (sqrt(1 + zeta^2) - zeta)`` (Belytschko, Liu & Moran, Nonlinear Finite
+    Elements, 2000, section 6.3), with ``zeta`` the larger of the normal and tangential
+    dashpots' ratios at the single-contact frequency ``sqrt(lambda_1 + lambda_2)``, not at
+    the packing's (there it would refuse steps that run well). Measured
+    (benchmarks/stability.py, docs/robustness.md) for disks and ellipses of aspect 1 to
+    10, alone, in a column of three and in a pile of 40, the stable limit is 0.82 to 5.6
+    times this estimate: below 1 only for undamped grains bouncing on a floor (the
+    integration error at a contact's entry pumps energy in), above 2 for Table 1's
+    dashpots on elongated grains.
     """
     free = np.flatnonzero(grains.free)
     s = np.linspace(0.0, 0.5 * np.pi, 33)[:, None]  # the quarter suffices by symmetry
@@ -159,16 +195,35 @@ def _stability(grains: _Grains) -> tuple[float, int, float]:
     trace = kn * q_nn + kt * q_tt
     det = kn * kt * (q_nn * q_tt - q_nt**2)
     lam = (0.5 * (trace + np.sqrt(np.maximum(trace**2 - 4.0 * det, 0.0)))).max(axis=0)
-    order = np.argsort(lam)[::-1]
-    omega2 = lam[order[0]] + (lam[order[1]] if free.size > 1 else 0.0)
-    worst = order[0]
-    omega = math.sqrt(omega2)
-    zeta = max(
-        grains.normal_damping[free][worst] * omega / (2.0 * kn[worst]),
-        grains.tangential_damping[free][worst] * omega / (2.0 * kt[worst]) if kt[worst] else 0.0,
+    # Contacts per grain, and the largest z_i lambda_i + z_j lambda_j over the contacts.
+    i, j, status, _ = grains.contacts()
+    touching = status == geometry.TOUCHING
+    z = np.bincount(i[touching], minlength=grains.n) + np.bincount(
+        j[touching & (j < grains.n)], minlength=grains.n
     )
-    critical = theory.critical_time_step(kn[worst] / omega2, kn[worst])
-    return critical * (math.sqrt(1.0 + zeta**2) - zeta), int(free[worst]), zeta
+    z = np.maximum(z, 1).astype(float)
+    per_grain = np.zeros(grains.n)
+    per_grain[free] = lam
+    load = z * per_grain
+    order = np.argsort(lam)[::-1]
+    omega2 = single = lam[order[0]] + (lam[order[1]] if free.size > 1 else 0.0)
+    worst = free[order[0]]
+    if touching.any():
+        ci, cj = i[touching], j[touching]
+        other = np.where(cj < grains.n, load[np.minimum(cj, grains.n - 1)], 0.0)
+        bound = load[ci] + other
+        k = int(bound.argmax())
+        if bound[k] > omega2:
+            omega2 = float(bound[k])
+            worst = ci[k] if load[ci[k]] >= other[k] else cj[k]
+    w = int(np.searchsorted(free, worst))
+    omega = math.sqrt(single)
+    zeta = max(
+        grains.normal_damping[worst] * omega / (2.0 * kn[w]),
+        grains.tangential_damping[worst] * omega / (2.0 * kt[w]) if kt[w] else 0.0,
+    )
+    critical = theory.critical_time_step(kn[w] / omega2, kn[w])
+    return critical * (math.sqrt(1.0 + zeta**2) - zeta), int(worst), zeta
 
 
 def _time_step(grains: _Grains) -> list[Finding]:
@@ -197,8 +252,8 @@ def _time_step(grains: _Grains) -> list[Finding]:
                 "time_step",
                 f"dt = {_fmt(dt)} s is {dt / critical:.2f} of the critical step "
                 f"{_fmt(critical)} s of {where}: fewer than "
-                f"{int(math.pi / RESOLVED_FRACTION)} steps per contact oscillation, and a "
-                "grain with several contacts is stiffer still; use dt <= "
+                f"{int(math.pi / RESOLVED_FRACTION)} steps per contact oscillation, and contacts "
+                "that form later stiffen the grains further; use dt <= "
                 f"{_fmt(RESOLVED_FRACTION * critical)} s",
             )
         ]
@@ -352,16 +407,7 @@ def contacts(grains: _Grains, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray,
 
 
 def _initial_overlaps(grains: _Grains) -> list[Finding]:
-    radius = np.maximum(grains.a, grains.b)
-    i, j = candidate_pairs(grains.position, radius)
-    tested = grains.free[i] | grains.free[j]  # two bonded grains are never tested
-    i, j = i[tested], j[tested]
-    # Free grains against every wall (bonded ones never are).
-    free = np.flatnonzero(grains.free)
-    walls = np.arange(len(grains.wall_point))
-    i = np.concatenate([i, np.tile(free, walls.size)])
-    j = np.concatenate([j, np.repeat(grains.n + walls, free.size)])
-    status, overlap = contacts(grains, i, j)
+    i, j, status, overlap = grains.contacts()
     minor = np.minimum(grains.a, grains.b)
     wall = j >= grains.n
     other = np.where(wall, 0, j)

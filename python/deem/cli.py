@@ -35,6 +35,7 @@ run to rounding: the kernel's restart re-evaluates its first forces).
 """
 
 STATUS_FILE = "run.json"
+_STATUS_KEYS = ("state", "end_step", "record_every", "particles_every", "checkpoint_every")
 CHECKPOINT_FILE = "checkpoint.json"
 
 
@@ -157,8 +158,11 @@ def _resume(args: argparse.Namespace) -> int:
     out = args.out = args.resume
     try:
         status = json.loads((out / STATUS_FILE).read_text(encoding="utf-8"))
-    except json.JSONDecodeError as error:
+    except (json.JSONDecodeError, UnicodeDecodeError) as error:
         raise ValueError(f"{out / STATUS_FILE}: not a deem run status file ({error})") from None
+    missing = sorted(set(_STATUS_KEYS) - set(status)) if isinstance(status, dict) else "all"
+    if missing:
+        raise ValueError(f"{out / STATUS_FILE}: not a deem run status file (missing {missing})")
     if status["state"] == "finished":
         print(f"{out}: the run is finished already", file=sys.stderr)
         return 0

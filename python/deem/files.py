@@ -384,15 +384,14 @@ def read_file(path: str | os.PathLike[str]) -> dict[str, Any]:
 def load_scene(path: str | os.PathLike[str]) -> Scene:
     """The scene of a file; its ``[run]`` table, if any, is checked and left out."""
     data = read_file(path)
-    if "run" in data:
-        RunPlan.from_dict(data.pop("run"))
-    try:
+    with _context(str(path)):
+        if "run" in data:
+            RunPlan.from_dict(data.pop("run"))
         return scene_from_dict(data)
-    except (TypeError, ValueError) as error:
-        raise type(error)(f"{path}: {error}") from None
 
 
 def load_run_plan(path: str | os.PathLike[str]) -> RunPlan | None:
     """The ``[run]`` table of a scene file, or None."""
     data = read_file(path)
-    return RunPlan.from_dict(data["run"]) if "run" in data else None
+    with _context(str(path)):
+        return RunPlan.from_dict(data["run"]) if "run" in data else None

@@ -157,9 +157,13 @@ def contact_batch(p_kind: Kind, p: npt.ArrayLike, q_kind: Kind, q: npt.ArrayLike
     for name, kind in (("p_kind", p_kind), ("q_kind", q_kind)):
         if not isinstance(kind, str):
             raise TypeError(f"{name} must be 'ellipse', 'disk' or 'wall', got {kind!r}")
-    a = np.ascontiguousarray(p, dtype=np.float64)
-    b = np.ascontiguousarray(q, dtype=np.float64)
-    for name, arr in (("p", a), ("q", b)):
+    arrays = []
+    for name, rows in (("p", p), ("q", q)):
+        try:
+            arr = np.ascontiguousarray(rows, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise TypeError(f"{name} must be an array of numbers [n, k], got {rows!r}") from None
         if arr.ndim != 2:
             raise ValueError(f"{name} must be a 2-D array [n, k], got shape {arr.shape}")
-    return ContactBatch(**_core.contact_batch(p_kind, a, q_kind, b))
+        arrays.append(arr)
+    return ContactBatch(**_core.contact_batch(p_kind, arrays[0], q_kind, arrays[1]))

@@ -32,6 +32,33 @@ def _real(owner: str, name: str, value: object) -> float:
     return value
 
 
+MAX_LENGTH = 1e30
+"""Largest length [m] deem accepts (coordinates, semi-axes, radii); sizes must also be at
+least ``1 / MAX_LENGTH``. The contact geometry works with up to fourth powers of lengths:
+measured, it misclassifies pairs from sizes of 1e78 m (overflow) and 1e-170 m
+(underflow) on; 1e30 leaves a wide margin and is far beyond any grain (docs/robustness.md).
+The kernel applies the same rule."""
+
+
+def _length(owner: str, name: str, value: object) -> float:
+    """``value`` as a finite float within +-`MAX_LENGTH`, or an error naming ``owner.name``."""
+    value = _real(owner, name, value)
+    if abs(value) > MAX_LENGTH:
+        raise ValueError(f"{owner}.{name} must be within +-{MAX_LENGTH:g} m, got {value}")
+    return value
+
+
+def _size(owner: str, name: str, value: object) -> float:
+    """``value`` as a finite float in [1 / `MAX_LENGTH`, `MAX_LENGTH`], or an error naming
+    ``owner.name``."""
+    value = _positive(owner, name, value)
+    if not 1.0 / MAX_LENGTH <= value <= MAX_LENGTH:
+        raise ValueError(
+            f"{owner}.{name} must be in [{1.0 / MAX_LENGTH:g}, {MAX_LENGTH:g}] m, got {value}"
+        )
+    return value
+
+
 def _positive(owner: str, name: str, value: object) -> float:
     """``value`` as a finite float > 0, or an error naming ``owner.name``."""
     value = _number(owner, name, value)
@@ -266,7 +293,9 @@ def mass_and_inertia(density: Any, a: Any, b: Any) -> tuple[Any, Any]:
 
 
 def _check_grain(grain: Ellipse | Disk, owner: str) -> None:
-    for name in ("x", "y", "angle", "vx", "vy", "omega"):
+    for name in ("x", "y"):
+        object.__setattr__(grain, name, _length(owner, name, getattr(grain, name)))
+    for name in ("angle", "vx", "vy", "omega"):
         object.__setattr__(grain, name, _real(owner, name, getattr(grain, name)))
     object.__setattr__(grain, "bonded", _flag(owner, "bonded", grain.bonded))
     if grain.material is not None and not isinstance(grain.material, Material):
@@ -305,7 +334,7 @@ class Ellipse:
     def __post_init__(self) -> None:
         _check_grain(self, "ellipse")
         for name in ("a", "b"):
-            object.__setattr__(self, name, _positive("ellipse", name, getattr(self, name)))
+            object.__setattr__(self, name, _size("ellipse", name, getattr(self, name)))
 
     @property
     def area(self) -> float:
@@ -334,7 +363,7 @@ class Disk:
 
     def __post_init__(self) -> None:
         _check_grain(self, "disk")
-        object.__setattr__(self, "r", _positive("disk", "r", self.r))
+        object.__setattr__(self, "r", _size("disk", "r", self.r))
 
     @property
     def area(self) -> float:
@@ -356,7 +385,10 @@ class Wall:
     material: Material | None = None
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "point", _pair("wall", "point", self.point))
+        point = _pair("wall", "point", self.point)
+        object.__setattr__(
+            self, "point", tuple(_length("wall", f"point[{k}]", v) for k, v in enumerate(point))
+        )
         object.__setattr__(self, "normal", _unit("wall", "normal", self.normal))
         if self.material is not None and not isinstance(self.material, Material):
             raise TypeError(f"wall.material must be a Material or None, got {self.material!r}")

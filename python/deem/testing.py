@@ -36,6 +36,8 @@ from deem.scenario import (
 )
 
 __all__ = [
+    "contact_pairs",
+    "contact_violations",
     "disks",
     "ellipses",
     "excitations",
@@ -209,3 +211,184 @@ def runnable_scenes(draw, max_particles: int = 4) -> Scene:
         excitation=draw(excitations()),
     )
     return scene.replace(dt=draw(_positive(0.01, 0.1)) * critical_time_step(scene))
+
+
+# --- contact geometry fuzzing --------------------------------------------------------
+
+EPS = 2.0**-52
+
+
+def _implicit(kind: str, rows: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """``sqrt((u/a)^2 + (v/b)^2)`` of ``point`` in each shape's body frame (< 1 inside)."""
+    dx, dy = point[:, 0] - rows[:, 0], point[:, 1] - rows[:, 1]
+    if kind == "disk":
+        return np.hypot(dx, dy) / rows[:, 2]
+    c, s = np.cos(rows[:, 4]), np.sin(rows[:, 4])
+    return np.hypot((dx * c + dy * s) / rows[:, 2], (-dx * s + dy * c) / rows[:, 3])
+
+
+def _support(kind: str, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
+    if kind == "disk":
+        return rows[:, 2].copy()
+    c, s = np.cos(rows[:, 4]), np.sin(rows[:, 4])
+    along, across = u[:, 0] * c + u[:, 1] * s, -u[:, 0] * s + u[:, 1] * c
+    return np.hypot(rows[:, 2] * along, rows[:, 3] * across)
+
+
+def contact_violations(p_kind: str, p: np.ndarray, q_kind: str, q: np.ndarray) -> dict:
+    """Run `deem.geometry.contact_batch` on the pairs ``(p[i], q[i])`` (``p`` an ellipse
+    or disk side, ``q`` any side, equal row counts) and its swap, and return the rows
+    that break an invariant, by name (an empty dict when none does).
+
+    Invariants, each within the rounding of double precision (DESIGN.md section 2: the
+    point error is ~8 eps (|c| + S (1 + sqrt(S/overlap))), S the largest semi-axis, L the
+    smallest, |c| the largest coordinate; 64 times that is allowed):
+
+    - ``status``: 0, 1 or 2; ``finite``: a touching pair's overlap, normal and point are
+      finite, the others NaN; ``overlap``: >= 0 and below the two shapes' widths;
+    - ``unit``: the normal has length 1 within 1e-12;
+    - ``point``: inside both shapes (a wall: on its line), within the rounding;
+    - ``center``: a shape whose center lies inside the other is never separated; a
+      contained pair has a center inside the other shape;
+    - ``wall`` (walls only): the overlap is ``h(m) - m . (c - p)`` and the normal ``-m``;
+      ``disk`` (two disks): the overlap is ``r1 + r2 - |c2 - c1|``;
+    - ``symmetric`` (grain pairs): the swapped pair has the same status (except within
+      rounding of tangency or containment) and overlap and, unless the centers coincide
+      or the boundaries cross four times (a tie of the fallback's two chords), the same
+      point and the opposite normal.
+    """
+    from deem.geometry import CONTAINED, SEPARATED, TOUCHING, contact_batch
+
+    p, q = np.asarray(p, dtype=float), np.asarray(q, dtype=float)
+    res = contact_batch(p_kind, p, q_kind, q)
+    touch = res.status == TOUCHING
+    bad: dict[str, np.ndarray] = {}
+
+    def flag(name: str, mask: np.ndarray) -> None:
+        if mask.any():
+            bad[name] = np.flatnonzero(mask)
+
+    flag("status", ~np.isin(res.status, (SEPARATED, TOUCHING, CONTAINED)))
+    values = np.column_stack([res.overlap, res.normal, res.point])
+    finite = np.isfinite(values).all(axis=1)
+    flag("finite", (touch & ~finite) | (~touch & ~np.isnan(values).all(axis=1)))
+    size_p = p[:, 2] if p_kind == "disk" else np.maximum(p[:, 2], p[:, 3])
+    small_p = p[:, 2] if p_kind == "disk" else np.minimum(p[:, 2], p[:, 3])
+    if q_kind == "wall":
+        size, small = size_p, small_p
+        coords = np.abs(np.concatenate([p[:, :2], q[:, :2]], axis=1)).max(axis=1)
+    else:
+        size_q = q[:, 2] if q_kind == "disk" else np.maximum(q[:, 2], q[:, 3])
+        small_q = q[:, 2] if q_kind == "disk" else np.minimum(q[:, 2], q[:, 3])
+        size, small = np.maximum(size_p, size_q), np.minimum(small_p, small_q)
+        coords = np.abs(np.concatenate([p[:, :2], q[:, :2]], axis=1)).max(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        amplify = 1.0 + np.sqrt(size / np.where(touch, res.overlap, 1.0))
+        rounding = (
+            64.0 * 8.0 * EPS * (coords + size * np.where(np.isfinite(amplify), amplify, 1e300))
+        )
+    width = 2.0 * (size_p + (size_q if q_kind != "wall" else size_p))
+    flag("overlap", touch & ~((res.overlap >= 0.0) & (res.overlap <= width)))
+    flag("unit", touch & (np.abs(np.hypot(res.normal[:, 0], res.normal[:, 1]) - 1.0) > 1e-12))
+    point = np.where(touch[:, None], res.point, 0.0)
+    # A step e out of a shape raises its implicit function by at most e / L.
+    inside_p = _implicit(p_kind, p, point) <= 1.0 + rounding / small_p
+    if q_kind == "wall":
+        m = q[:, 2:4] / np.hypot(q[:, 2], q[:, 3])[:, None]
+        gap = ((p[:, :2] - q[:, :2]) * m).sum(axis=1)
+        depth = _support(p_kind, p, m) - gap
+        scale = np.abs(gap) + size + 64.0 * EPS * coords
+        on_line = np.abs(((point - q[:, :2]) * m).sum(axis=1)) <= 64.0 * EPS * (coords + scale)
+        # The chord midpoint is inside the grain while the line cuts it.
+        flag("point", touch & ~on_line | (touch & (depth < 2.0 * small_p) & ~inside_p))
+        flag(
+            "wall",
+            (touch & (np.abs(res.overlap - depth) > 64.0 * EPS * scale))
+            | (touch & (np.abs(res.normal + m) > 1e-12).any(axis=1))
+            | (~touch & (depth > 64.0 * EPS * scale))
+            | (res.status == CONTAINED),
+        )
+        return bad
+    inside_q = _implicit(q_kind, q, point) <= 1.0 + rounding / small_q
+    flag("point", touch & ~(inside_p & inside_q))
+    centre_q_in_p = _implicit(p_kind, p, q[:, :2]) < 1.0 - 1e-9
+    centre_p_in_q = _implicit(q_kind, q, p[:, :2]) < 1.0 - 1e-9
+    loose_q = _implicit(p_kind, p, q[:, :2]) <= 1.0 + 1e-9
+    loose_p = _implicit(q_kind, q, p[:, :2]) <= 1.0 + 1e-9
+    flag(
+        "center",
+        ((res.status == SEPARATED) & (centre_q_in_p | centre_p_in_q))
+        | ((res.status == CONTAINED) & ~(loose_q | loose_p)),
+    )
+    if p_kind == q_kind == "disk":
+        exact = p[:, 2] + q[:, 2] - np.hypot(q[:, 0] - p[:, 0], q[:, 1] - p[:, 1])
+        flag("disk", touch & (np.abs(res.overlap - exact) > 64.0 * EPS * (coords + size)))
+    swap = contact_batch(q_kind, q, p_kind, p)
+    both = touch & (swap.status == TOUCHING)
+    # Four crossings: the documented fallback picks one of two chords, and when the two
+    # tie (a mirror-symmetric pair) the order of the pair decides.
+    two = both & (res.crossings != 4) & (swap.crossings != 4)
+    # Classified differently only within rounding of tangency (a tiny overlap) or of
+    # containment (a tiny chord: the small shape pokes out by a hair).
+    either = np.where(touch, res.overlap, swap.overlap)
+    chord = np.where(touch[:, None, None], res.chord, swap.chord)
+    span = np.hypot(*(chord[:, 1] - chord[:, 0]).T)
+    near = (either <= 1e-9 * small + rounding) | (span <= np.sqrt(1e-8 * small * size) + rounding)
+    differ = res.status != swap.status
+    tol = rounding
+    apart = np.hypot(q[:, 0] - p[:, 0], q[:, 1] - p[:, 1]) > tol
+    flag(
+        "symmetric",
+        (differ & ~near)
+        | (both & (np.abs(res.overlap - swap.overlap) > tol))
+        # Coincident centers leave the normal's sign undefined (DESIGN.md section 2).
+        | (two & apart & (np.abs(res.point - swap.point).max(axis=1) > tol))
+        | (two & apart & (np.abs(res.normal + swap.normal).max(axis=1) > tol / small)),
+    )
+    return bad
+
+
+def _rows_from(draw, kind: str, center: np.ndarray, size: float) -> list[float]:
+    if kind == "disk":
+        return [*center, size]
+    aspect = 10.0 ** draw(st.floats(0.0, 3.0))
+    angle = draw(st.one_of(st.just(0.0), st.floats(-1e3, 1e3)))
+    return [*center, size * aspect, size, angle]
+
+
+@st.composite
+def contact_pairs(draw, kinds: tuple[str, ...] = ("ellipse", "disk", "wall")):
+    """``(p_kind, p_row, q_kind, q_row)`` for `deem.geometry.contact_batch`: an ellipse or
+    a disk against an ellipse, a disk or a wall, minor semi-axes 1e-6 to 1e6 m (within
+    1e4 of each other), aspect ratios 1 to 1000, centers up to 1e6 m from the origin and
+    any orientation; the second shape placed along a random direction at a multiple of
+    the two shapes' reach along it from 0 (deep) to 1.1 (apart), with extra weight near
+    1 (near tangency, down to 1e-15 relative)."""
+    p_kind = draw(st.sampled_from([k for k in kinds if k != "wall"]))
+    q_kind = draw(st.sampled_from(kinds))
+    size = 10.0 ** draw(st.floats(-6.0, 6.0))
+    far = draw(st.one_of(st.just(0.0), st.floats(-1e6, 1e6)))
+    centre = np.array([far, draw(st.floats(-1.0, 1.0)) * far])
+    p = _rows_from(draw, p_kind, centre, size)
+    phi = draw(st.floats(0.0, 2.0 * math.pi))
+    u = np.array([math.cos(phi), math.sin(phi)])
+    reach = draw(
+        st.one_of(
+            st.floats(0.0, 1.1),
+            st.floats(-15.0, -3.0).map(lambda e: 1.0 + 10.0**e),
+            st.floats(-15.0, -3.0).map(lambda e: 1.0 - 10.0**e),
+        )
+    )
+    if q_kind == "wall":
+        length = 10.0 ** draw(st.floats(-6.0, 6.0))
+        reach_p = float(_support(p_kind, np.array([p]), -u[None, :])[0])
+        point = centre - reach_p * reach * u
+        return p_kind, p, q_kind, [*point, *(u * length)]
+    other = size * 10.0 ** draw(st.floats(-4.0, 4.0))
+    q = _rows_from(draw, q_kind, centre, other)
+    rows_p, rows_q = np.array([p]), np.array([q])
+    distance = float(
+        _support(p_kind, rows_p, u[None, :])[0] + _support(q_kind, rows_q, -u[None, :])[0]
+    )
+    q[0], q[1] = centre + reach * distance * u
+    return p_kind, p, q_kind, q

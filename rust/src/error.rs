@@ -49,6 +49,35 @@ pub fn check_finite(field: &str, value: f64) -> Result<f64, DeemError> {
     }
 }
 
+/// Largest length [m] the kernel accepts (coordinates, semi-axes, radii, wall points);
+/// sizes must also be at least `1 / MAX_LENGTH`. The contact geometry works with up to
+/// fourth powers of lengths: measured, it misclassifies pairs from sizes of 1e78 m
+/// (overflow) and 1e-170 m (underflow) on (docs/robustness.md). Python's
+/// `deem.scenario.MAX_LENGTH` is the same.
+pub const MAX_LENGTH: f64 = 1e30;
+
+/// Checks that `value` is a finite coordinate within `+-MAX_LENGTH`.
+pub fn check_length(field: &str, value: f64) -> Result<f64, DeemError> {
+    if check_finite(field, value)?.abs() <= MAX_LENGTH {
+        Ok(value)
+    } else {
+        Err(DeemError::invalid(field, "must be within +-1e30 m", value))
+    }
+}
+
+/// Checks that `value` is a finite size in `[1 / MAX_LENGTH, MAX_LENGTH]`.
+pub fn check_size(field: &str, value: f64) -> Result<f64, DeemError> {
+    if (1.0 / MAX_LENGTH..=MAX_LENGTH).contains(&check_positive(field, value)?) {
+        Ok(value)
+    } else {
+        Err(DeemError::invalid(
+            field,
+            "must be in [1e-30, 1e30] m",
+            value,
+        ))
+    }
+}
+
 /// Checks that `value` is finite and strictly positive.
 pub fn check_positive(field: &str, value: f64) -> Result<f64, DeemError> {
     if value.is_finite() && value > 0.0 {

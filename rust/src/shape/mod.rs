@@ -2,7 +2,7 @@
 //!
 //! Plain `Copy` structs with public fields. Constructors validate; kernels trust them.
 
-use crate::error::{check_finite, check_positive, DeemError};
+use crate::error::{check_finite, check_length, check_size, DeemError};
 use crate::math::{perp, unit, Real, Vector};
 
 /// An ellipse with semi-axis `a` along its body axis `axis` and `b` along `perp(axis)`.
@@ -21,10 +21,10 @@ pub struct Ellipse {
 impl Ellipse {
     /// An ellipse at `center` with semi-axes `a`, `b` and orientation `angle` [rad, CCW].
     pub fn new(center: Vector, a: Real, b: Real, angle: Real) -> Result<Self, DeemError> {
-        check_finite("ellipse.x", center.x)?;
-        check_finite("ellipse.y", center.y)?;
-        check_positive("ellipse.a", a)?;
-        check_positive("ellipse.b", b)?;
+        check_length("ellipse.x", center.x)?;
+        check_length("ellipse.y", center.y)?;
+        check_size("ellipse.a", a)?;
+        check_size("ellipse.b", b)?;
         check_finite("ellipse.angle", angle)?;
         Ok(Self::new_unchecked(center, a, b, unit(angle)))
     }
@@ -64,9 +64,9 @@ pub struct Disk {
 impl Disk {
     /// A disk at `center` with radius `r`.
     pub fn new(center: Vector, r: Real) -> Result<Self, DeemError> {
-        check_finite("disk.x", center.x)?;
-        check_finite("disk.y", center.y)?;
-        check_positive("disk.r", r)?;
+        check_length("disk.x", center.x)?;
+        check_length("disk.y", center.y)?;
+        check_size("disk.r", r)?;
         Ok(Disk { center, r })
     }
 }
@@ -84,8 +84,8 @@ pub struct Wall {
 impl Wall {
     /// A wall through `point` with normal `normal` (any nonzero length; normalised here).
     pub fn new(point: Vector, normal: Vector) -> Result<Self, DeemError> {
-        check_finite("wall.point[0]", point.x)?;
-        check_finite("wall.point[1]", point.y)?;
+        check_length("wall.point[0]", point.x)?;
+        check_length("wall.point[1]", point.y)?;
         check_finite("wall.normal[0]", normal.x)?;
         check_finite("wall.normal[1]", normal.y)?;
         let len = normal.norm();
@@ -128,5 +128,14 @@ mod tests {
         assert!(err.to_string().starts_with("wall.normal must be"));
         let err = Disk::new(Vector::new(f64::NAN, 0.0), 1.0).unwrap_err();
         assert!(err.to_string().starts_with("disk.x must be finite"));
+        let err = Disk::new(Vector::new(2e30, 0.0), 1.0).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "disk.x must be within +-1e30 m, got 2000000000000000000000000000000"
+        );
+        let err = Ellipse::new(Vector::zeros(), 1.0, 1e-31, 0.0).unwrap_err();
+        assert!(err
+            .to_string()
+            .starts_with("ellipse.b must be in [1e-30, 1e30] m"));
     }
 }

@@ -1,7 +1,7 @@
 //! `SceneSpec`: a scene as plain Rust data (the flat dict of docs/core-interface.md),
 //! checked field by field before a `World` is built from it.
 
-use crate::error::DeemError;
+use crate::error::{check_length, check_size, DeemError};
 use crate::excitation::Excitation;
 use crate::law::Material;
 use crate::math::{Real, Vector};
@@ -197,16 +197,10 @@ impl SceneSpec {
         };
         for (k, p) in self.particles.iter().enumerate() {
             let f = |name: &str| format!("particles[{k}].{name}");
-            finite(f("position[0]"), p.position.x)?;
-            finite(f("position[1]"), p.position.y)?;
+            check_length(&f("position[0]"), p.position.x)?;
+            check_length(&f("position[1]"), p.position.y)?;
             for (s, &v) in p.semi_axes.iter().enumerate() {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(DeemError::invalid(
-                        &f(&format!("semi_axes[{s}]")),
-                        "must be finite and > 0",
-                        v,
-                    ));
-                }
+                check_size(&f(&format!("semi_axes[{s}]")), v)?;
             }
             if p.shape == ShapeKind::Disk && p.semi_axes[1] != p.semi_axes[0] {
                 return Err(DeemError::invalid(
@@ -223,8 +217,8 @@ impl SceneSpec {
         }
         for (k, w) in self.walls.iter().enumerate() {
             let f = |name: &str| format!("walls[{k}].{name}");
-            finite(f("point[0]"), w.point.x)?;
-            finite(f("point[1]"), w.point.y)?;
+            check_length(&f("point[0]"), w.point.x)?;
+            check_length(&f("point[1]"), w.point.y)?;
             let len = w.normal.norm();
             if !(len.is_finite() && len > 0.0) {
                 return Err(DeemError::invalid(
