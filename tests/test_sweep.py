@@ -11,8 +11,12 @@ import doctest
 import io
 import json
 import math
+import os
+import pathlib
+import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import polars as pl
@@ -237,3 +241,81 @@ def test_import_deem_does_not_import_dask():
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     )
     assert output.stdout.strip() == "[]"
+
+
+def unstable_scene(frequency: float, a: float) -> deem.Scene:
+    """make_scene, except that a = 0.015 at 4 Hz is a scene the check passes but whose run
+    goes unstable: a fast small disk shot into a large ellipse ends up inside it."""
+    if a == 0.015 and frequency == 4.0:
+        scene = deem.Scene(
+            particles=[
+                deem.Ellipse(0.0, 0.0, 0.05, 0.02),
+                deem.Disk(-0.06, 0.0, 0.001, vx=200.0),
+            ],
+            material=builders.preset_material(),
+            gravity=(0.0, 0.0),
+            dt=1e-6,
+        )
+        assert not [f for f in scene.check() if f.severity == "error"]
+        return scene
+    return make_scene(frequency, a)
+
+
+def test_an_unstable_point_is_recorded_as_failed_and_the_sweep_goes_on(tmp_path):
+    table = deem.sweep(
+        unstable_scene, GRID, duration=DURATION, record_every=RECORD, out=tmp_path, progress=False
+    )
+    assert table["status"].to_list() == ["ok", "ok", "ok", "failed"]
+    failed = table.row(3, named=True)
+    assert failed["error"].startswith("run: UnstableError: contained pair at step ")
+    assert "particle 0 and 1" in failed["error"]
+    # The records up to the failure are kept with the row.
+    kept = deem.Result.load(failed["path"])
+    assert kept.steps.height >= 1 and kept.steps["time"].max() < DURATION
+    assert_equal_to_serial(table.filter(pl.col("status") == "ok"))
+
+
+def hanging_scene(frequency: float, a: float) -> deem.Scene:
+    """make_scene; with $DEEM_TEST_HANG set, the point a = 0.015 at 4 Hz announces itself
+    by creating that file and then hangs (to be interrupted)."""
+    flag = os.environ.get("DEEM_TEST_HANG")
+    if flag and a == 0.015 and frequency == 4.0:
+        pathlib.Path(flag).touch()
+        time.sleep(120.0)
+    return make_scene(frequency, a)
+
+
+def test_ctrl_c_keeps_the_finished_runs_and_a_resume_completes_the_rest(tmp_path):
+    out, flag = tmp_path / "sweep", tmp_path / "hanging"
+    code = (
+        "import sys; sys.path.insert(0, sys.argv[1]); import deem, test_sweep as t; "
+        "deem.sweep(t.hanging_scene, t.GRID, duration=t.DURATION, record_every=t.RECORD, "
+        "out=sys.argv[2], workers=1, progress=False)"
+    )
+    tests = str(pathlib.Path(__file__).parent)
+    env = {**os.environ, "DEEM_TEST_HANG": str(flag)}
+    # Its own process group, as a terminal's foreground job: Ctrl-C reaches every process.
+    child = subprocess.Popen(
+        [sys.executable, "-c", code, tests, str(out)],
+        env=env,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    rows = lambda: sorted((out / "runs").glob("*/row.json")) if (out / "runs").exists() else []  # noqa: E731
+    deadline = time.monotonic() + 120.0
+    while not (flag.exists() and len(rows()) == 3):
+        assert child.poll() is None and time.monotonic() < deadline, child.stderr.read()
+        time.sleep(0.05)
+    os.killpg(child.pid, signal.SIGINT)
+    _, err = child.communicate(timeout=60.0)
+    assert child.returncode != 0 and "KeyboardInterrupt" in err
+    finished = {path: path.stat().st_mtime_ns for path in rows()}
+    assert len(finished) == 3 and not (out / "summary.parquet").exists()
+    # The resume runs only the interrupted point; the finished rows stay untouched.
+    table = deem.sweep(
+        hanging_scene, GRID, duration=DURATION, record_every=RECORD, out=out, progress=False
+    )
+    assert {path: path.stat().st_mtime_ns for path in finished} == finished
+    assert (table["status"] == "ok").all() and table.height == 4
+    assert_equal_to_serial(table)

@@ -832,8 +832,8 @@ def model_a(seed: int = 0, **options: object) -> Scene:
     About 1100 grains are deposited and trimmed to 500 (about 65 of them the bonded
     base); the build steps about 2 s of simulated time and takes 30-40 s on two busy
     cores (the deposition of 1100 ellipses about 20 s), so build it once and
-    `Scene.save` it. Its time step is 1e-5 s (a tenth
-    of the critical step of its smallest, most elongated grain). ``scene.check()``
+    `Scene.save` it. Its time step is 5e-6 s (within a tenth of the critical step of
+    its most tightly packed elongated grains, `deem.checks.critical_time_step`). ``scene.check()``
     finds no error; it warns that a few force-chain contacts start at several times the
     mean static overlap (about 0.1 mm against a mean of 0.05 mm): they carry their
     share of the weight, held by their contact history, and launch nothing."""
@@ -851,7 +851,7 @@ def model_b(seed: int = 0, **options: object) -> Scene:
     """The paper's model B: 500 disks (`MODEL_B_GRAINS`), otherwise as `model_a`.
 
     About 1060 disks are deposited; the build takes about 7 s on two busy cores (the
-    deposition about 3.5 s); time step 2e-5 s."""
+    deposition about 3.5 s); time step 1e-5 s."""
     return embankment(
         MODEL_B_GRAINS,
         height=MODEL_HEIGHT,

@@ -242,7 +242,8 @@ def contact_violations(p_kind: str, p: np.ndarray, q_kind: str, q: np.ndarray) -
 
     Invariants, each within the rounding of double precision (DESIGN.md section 2: the
     point error is ~8 eps (|c| + S (1 + sqrt(S/overlap))), S the largest semi-axis, L the
-    smallest, |c| the largest coordinate; 64 times that is allowed):
+    smallest, |c| the largest coordinate, for aspect ratios up to 10 and growing like the
+    aspect ratio beyond; 64 times that is allowed):
 
     - ``status``: 0, 1 or 2; ``finite``: a touching pair's overlap, normal and point are
       finite, the others NaN; ``overlap``: >= 0 and below the two shapes' widths;
@@ -253,9 +254,9 @@ def contact_violations(p_kind: str, p: np.ndarray, q_kind: str, q: np.ndarray) -
     - ``wall`` (walls only): the overlap is ``h(m) - m . (c - p)`` and the normal ``-m``;
       ``disk`` (two disks): the overlap is ``r1 + r2 - |c2 - c1|``;
     - ``symmetric`` (grain pairs): the swapped pair has the same status (except within
-      rounding of tangency or containment) and overlap and, unless the centers coincide
-      or the boundaries cross four times (a tie of the fallback's two chords), the same
-      point and the opposite normal.
+      rounding of tangency or containment) and, unless the centers coincide or the
+      boundaries cross four times (a tie of the fallback's two chords), the same overlap
+      and point and the opposite normal.
     """
     from deem.geometry import CONTAINED, SEPARATED, TOUCHING, contact_batch
 
@@ -282,11 +283,16 @@ def contact_violations(p_kind: str, p: np.ndarray, q_kind: str, q: np.ndarray) -
         small_q = q[:, 2] if q_kind == "disk" else np.minimum(q[:, 2], q[:, 3])
         size, small = np.maximum(size_p, size_q), np.minimum(small_p, small_q)
         coords = np.abs(np.concatenate([p[:, :2], q[:, :2]], axis=1)).max(axis=1)
+    aspect = size_p / small_p
+    if q_kind != "wall":
+        aspect = np.maximum(aspect, size_q / small_q)
     with np.errstate(divide="ignore", invalid="ignore"):
         amplify = 1.0 + np.sqrt(size / np.where(touch, res.overlap, 1.0))
-        rounding = (
-            64.0 * 8.0 * EPS * (coords + size * np.where(np.isfinite(amplify), amplify, 1e300))
-        )
+        amplify = np.where(np.isfinite(amplify), amplify, 1e300)
+    # The error model holds for aspect ratios up to 10; beyond, the chord's normal is
+    # conditioned like the aspect ratio (measured: swapped pairs of 1000:1 ellipses
+    # differ by ~1e3 eps S).
+    rounding = 64.0 * 8.0 * EPS * (coords + size * amplify * np.maximum(aspect / 10.0, 1.0))
     width = 2.0 * (size_p + (size_q if q_kind != "wall" else size_p))
     flag("overlap", touch & ~((res.overlap >= 0.0) & (res.overlap <= width)))
     flag("unit", touch & (np.abs(np.hypot(res.normal[:, 0], res.normal[:, 1]) - 1.0) > 1e-12))
@@ -326,7 +332,8 @@ def contact_violations(p_kind: str, p: np.ndarray, q_kind: str, q: np.ndarray) -
     swap = contact_batch(q_kind, q, p_kind, p)
     both = touch & (swap.status == TOUCHING)
     # Four crossings: the documented fallback picks one of two chords, and when the two
-    # tie (a mirror-symmetric pair) the order of the pair decides.
+    # tie (a mirror-symmetric pair) the order of the pair decides; its overlap is as
+    # accurate as its chord.
     two = both & (res.crossings != 4) & (swap.crossings != 4)
     # Classified differently only within rounding of tangency (a tiny overlap) or of
     # containment (a tiny chord: the small shape pokes out by a hair).
@@ -340,7 +347,7 @@ def contact_violations(p_kind: str, p: np.ndarray, q_kind: str, q: np.ndarray) -
     flag(
         "symmetric",
         (differ & ~near)
-        | (both & (np.abs(res.overlap - swap.overlap) > tol))
+        | (two & (np.abs(res.overlap - swap.overlap) > tol))
         # Coincident centers leave the normal's sign undefined (DESIGN.md section 2).
         | (two & apart & (np.abs(res.point - swap.point).max(axis=1) > tol))
         | (two & apart & (np.abs(res.normal + swap.normal).max(axis=1) > tol / small)),
