@@ -67,6 +67,7 @@ RAMP_WINDOW = 0.1  # [s] averaging window of the measures under the ramp (no per
 ONSETS = {"onset_tenth": 0.1, "onset_half": 0.5}  # fractions of the mean minor axis
 DILATIONS = {"dilation_0.5pct": 1.005, "dilation_1pct": 1.01}  # area-ratio levels
 PROGRESS = 4.0  # [m/s^2]: U_ov compared between runs at this amplitude
+FIELD = 3.0  # [m/s^2]: Fig. 12 shows each run when its amplitude passes this
 QUICK = {"height": 0.08, "count": 60}  # --quick: small piles instead of the models
 
 
@@ -166,14 +167,14 @@ def run(
     duration: float = DURATION,
     quick: bool = False,
     scenes: Path | None = None,
-) -> tuple[deem.Result, float | None]:
-    """One run, loaded from ``out/runs`` if it was made before: (result, wall time [s],
-    None when loaded). The piles are cached in ``scenes`` (default ``out/scenes``)."""
+) -> tuple[deem.Result, float]:
+    """One run, loaded from ``out/runs`` if it was made before: (result, wall time of
+    the run [s]). The piles are cached in ``scenes`` (default ``out/scenes``)."""
     pile = "quick" if quick else "model"
     tag = f"{pile}_{model}_seed{seed}_{frequency:g}Hz_{rate:g}x{duration:g}s"
     path = out / "runs" / tag
-    if (path / "scene.json").exists():
-        return deem.Result.load(path), None
+    if (path / "wall_time").exists():
+        return deem.Result.load(path), float((path / "wall_time").read_text())
     base = base_scene(model, seed, scenes or out / "scenes", quick=quick)
     scene = shaken(base, frequency, rate=rate)
     started = clock.perf_counter()
@@ -182,6 +183,7 @@ def run(
     )
     wall = clock.perf_counter() - started
     result.save(path)
+    (path / "wall_time").write_text(f"{wall}\n")  # last: the run is complete
     return result, wall
 
 
@@ -286,24 +288,25 @@ def plot_distributions(scenes: dict[str, deem.Scene], path: Path) -> None:
 
 
 def plot_fields(model: str, results: dict[float, deem.Result], path: Path) -> None:
-    """Fig. 12: the displacement field of every frequency at the end of its run, on one
-    colour scale (clipped at two mean grain sizes)."""
+    """Fig. 12: the displacement field of every frequency when the amplitude passes
+    `FIELD` (past the onsets, before the slopes run out), on one colour scale clipped at
+    one mean grain size."""
     frequencies = sorted(results)
-    scene = results[frequencies[0]].scene
-    flat = scene.to_flat()
+    flat = results[frequencies[0]].scene.to_flat()
     size = float(2.0 * flat["semi_axes"][~flat["bonded"]].min(axis=1).mean())
-    fig, axes = plt.subplots(len(frequencies), 1, figsize=(11, 3.1 * len(frequencies)))
+    fig, axes = plt.subplots(len(frequencies), 1, figsize=(10, 2.7 * len(frequencies)))
     for ax, f in zip(np.atleast_1d(axes), frequencies, strict=True):
         r = results[f]
-        fields.displacement_field(r.scene, r.particles, ax=ax, vmax=2.0 * size)
-        end = float(r.steps["amplitude"][-1])
+        steps = r.steps
+        k = min(int(np.searchsorted(steps["amplitude"].to_numpy(), FIELD)), steps.height - 1)
+        at = float(steps["time"][k])
+        fields.displacement_field(r.scene, r.particles, at, ax=ax, vmax=size)
         kind = "ramp (push towards -x)" if f == 0.0 else f"{f:g} Hz"
-        ax.set_title(
-            f"{NAMES[model]}, {kind}: at {end:.1f} m/s$^2$ (t = {r.steps['time'][-1]:.1f} s)"
-        )
+        amplitude = float(steps["amplitude"][k])
+        ax.set_title(f"{NAMES[model]}, {kind}: at {amplitude:.2f} m/s$^2$ (t = {at:.2f} s)")
     fig.suptitle("Fig. 12: displacement field (arrows: reference position to position)")
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=80)
     plt.close(fig)
 
 
@@ -352,6 +355,8 @@ def plot_progress(
                 if row[name] is not None:
                     u = float(np.interp(row[name], steps["amplitude"], steps["u_ov"]))
                     ax.plot(row[name], u, marker, color=colour, mfc="none")
+        ax.set_yscale("log")
+        ax.set_ylim(1e-2, None)
         ax.set_xlabel("base acceleration amplitude [m/s$^2$]")
         ax.set_ylabel("$U_{ov}$ [m]")
         ax.set_title(f"{NAMES[model]} (circles, squares: surface onsets 0.1, 0.5)", fontsize=10)
@@ -449,7 +454,7 @@ def main(argv: list[str] | None = None) -> pl.DataFrame:
             )
             runs[model][f] = result
             rows.append(table_row(model, args.seed, f, result, wall))
-            print(f"model {model.upper()}, {f:g} Hz: wall {wall or 0.0:.0f} s", flush=True)
+            print(f"model {model.upper()}, {f:g} Hz: wall {wall:.0f} s", flush=True)
     table = pl.DataFrame(rows)
     table.write_csv(out / "embankments.csv")
     write_markdown(table, out / "embankments.md")

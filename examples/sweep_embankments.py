@@ -252,18 +252,27 @@ def main(argv: list[str] | None = None) -> pl.DataFrame:
     parser.add_argument("--scheduler", default=None, help="a Dask scheduler address")
     args = parser.parse_args(argv)
     scenes = args.scenes or args.out / "scenes"
-    # Build every pile here first: two workers must not build the same one at once.
+    # Build every pile here first: two workers must not build the same one at once. A
+    # pile that does not settle within the builder's time is left out, and said so.
+    grid = []
     for model in args.models:
         for seed in args.seeds:
-            emb.base_scene(model, seed, scenes, quick=args.quick)
-    grid = {
-        "model": args.models,
-        "seed": args.seeds,
-        "frequency": sorted(set(args.frequencies)),
-        "rate": [args.rate],
-        "scenes": [str(scenes)],
-        "quick": [args.quick],
-    }
+            try:
+                emb.base_scene(model, seed, scenes, quick=args.quick)
+            except RuntimeError as error:
+                print(f"model {model.upper()} seed {seed} left out: {error}", flush=True)
+                continue
+            grid += [
+                {
+                    "model": model,
+                    "seed": seed,
+                    "frequency": f,
+                    "rate": args.rate,
+                    "scenes": str(scenes),
+                    "quick": args.quick,
+                }
+                for f in sorted(set(args.frequencies))
+            ]
     table = deem.sweep(
         make_scene,
         grid,
