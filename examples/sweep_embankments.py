@@ -67,11 +67,15 @@ def make_scene(
 
 
 def statistics(table: pl.DataFrame) -> pl.DataFrame:
-    """Per model and frequency: for each threshold the mean and the standard deviation
-    over the seeds that reached it, and how many did."""
+    """Per model and frequency: for each threshold the median over the seeds (a seed
+    that did not reach the level counts as above every other; null when half or more
+    did not), the mean and the standard deviation over those that reached it, and how
+    many did."""
     columns = []
     for name in THRESHOLDS:
+        median = pl.col(name).fill_null(math.inf).median()
         columns += [
+            pl.when(median.is_infinite()).then(None).otherwise(median).alias(f"{name}_median"),
             pl.col(name).mean().alias(f"{name}_mean"),
             pl.col(name).std().alias(f"{name}_std"),
             pl.col(name).count().alias(f"{name}_n"),
@@ -86,15 +90,55 @@ def statistics(table: pl.DataFrame) -> pl.DataFrame:
     return table.group_by("model", "frequency").agg(columns).sort("model", "frequency")
 
 
+def _line(x: np.ndarray, y: np.ndarray, groups: np.ndarray) -> tuple[float, float, float]:
+    """Least-squares slope of ``y`` on ``x`` with one intercept per group, its standard
+    error, and the residual scatter."""
+    dx, dy = x.astype(float).copy(), y.astype(float).copy()
+    for g in np.unique(groups):
+        k = groups == g
+        dx[k] -= dx[k].mean()
+        dy[k] -= dy[k].mean()
+    slope = float(dx @ dy / (dx @ dx))
+    dof = x.size - np.unique(groups).size - 1
+    scatter = float(np.sqrt(np.sum((dy - slope * dx) ** 2) / dof))
+    return slope, scatter / math.sqrt(float(dx @ dx)), scatter
+
+
+def trends(table: pl.DataFrame) -> pl.DataFrame:
+    """Per model and threshold, over the runs under the sine (the ramp left out) that
+    reached it: the slope against frequency [m/s^2 per Hz] with its standard error and
+    the scatter about the line, fitted once with one line for every pile ("pooled") and
+    once with each pile its own intercept ("within piles": every pile compared with
+    itself, so that a pile that is weak at every frequency does not count as scatter)."""
+    rows = []
+    for model in table["model"].unique().sort():
+        for name in THRESHOLDS:
+            runs = table.filter(
+                (pl.col("model") == model)
+                & (pl.col("frequency") > 0.0)
+                & pl.col(name).is_not_null()
+            )
+            row: dict = {"model": model, "threshold": name, "runs": runs.height}
+            x, y = runs["frequency"].to_numpy(), runs[name].to_numpy()
+            seeds = runs["seed"].to_numpy()
+            for fit, groups in (("pooled", np.zeros_like(seeds)), ("within", seeds)):
+                enough = x.size - np.unique(groups).size - 1 > 0 and np.unique(x).size > 1
+                slope, error, scatter = _line(x, y, groups) if enough else (None, None, None)
+                row |= {f"{fit}_slope": slope, f"{fit}_error": error, f"{fit}_scatter": scatter}
+            rows.append(row)
+    return pl.DataFrame(rows)
+
+
 def static_threshold(stats: pl.DataFrame, model: str, name: str) -> float | None:
-    """The ramp's (frequency 0) mean of threshold ``name``: eq. 9's s."""
+    """The ramp's (frequency 0) median of threshold ``name``: eq. 9's s."""
     row = stats.filter((pl.col("model") == model) & (pl.col("frequency") == 0.0))
-    return row[f"{name}_mean"][0] if row.height else None
+    return row[f"{name}_median"][0] if row.height else None
 
 
-def plot_thresholds(table: pl.DataFrame, stats: pl.DataFrame, path: Path) -> None:
-    """Rows: models; columns: onset thresholds, dilation thresholds. Seeds as dots,
-    means with their spread, eq. 9 dashed from the ramp's value."""
+def plot_thresholds(table: pl.DataFrame, stats: pl.DataFrame, ceiling: float, path: Path) -> None:
+    """Rows: models; columns: onset thresholds, dilation thresholds. Seeds as dots (a
+    triangle at ``ceiling``, the end of the runs, for a seed that never reached the
+    level), medians joined, eq. 9 dashed from the ramp's median."""
     models = stats["model"].unique().sort().to_list()
     groups = [list(THRESHOLDS)[:2], list(THRESHOLDS)[2:]]
     fig, axes = plt.subplots(len(models), 2, figsize=(12, 4.2 * len(models)), squeeze=False)
@@ -105,16 +149,18 @@ def plot_thresholds(table: pl.DataFrame, stats: pl.DataFrame, path: Path) -> Non
         means = stats.filter(pl.col("model") == model)
         for ax, names in zip(row, groups, strict=True):
             for name, colour in zip(names, ("tab:blue", "tab:red"), strict=True):
-                ax.plot(points["frequency"], points[name], ".", color=colour, alpha=0.45)
-                ax.errorbar(
+                ax.plot(points["frequency"], points[name], ".", color=colour, alpha=0.5)
+                missed = points.filter(pl.col(name).is_null())
+                ax.plot(
+                    missed["frequency"], [ceiling] * missed.height, "^", color=colour, alpha=0.5
+                )
+                ax.plot(
                     means["frequency"],
-                    means[f"{name}_mean"],
-                    yerr=means[f"{name}_std"].fill_null(0.0),
-                    fmt="o-",
+                    means[f"{name}_median"],
+                    "o-",
                     color=colour,
                     mfc="none",
-                    capsize=3,
-                    label=f"{THRESHOLDS[name]}: mean, spread over seeds",
+                    label=f"{THRESHOLDS[name]}: median over seeds",
                 )
                 s = static_threshold(stats, model, name)
                 if s is not None:
@@ -138,7 +184,7 @@ def plot_thresholds(table: pl.DataFrame, stats: pl.DataFrame, path: Path) -> Non
     seeds = table["seed"].n_unique()
     fig.suptitle(
         f"Threshold against frequency, growing sine {emb.RATE:g} m/s$^3$, {seeds} seeds "
-        "(dots: single runs)"
+        f"(dots: single runs; triangles: not reached by {ceiling:.1f} m/s$^2$)"
     )
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -189,13 +235,31 @@ def _number(value, digits=2) -> str:
 
 def write_markdown(table: pl.DataFrame, stats: pl.DataFrame, path: Path) -> None:
     lines = [
+        "| model | threshold | runs | pooled: slope [m/s^2 per Hz], scatter [m/s^2] "
+        "| within piles: slope, scatter |",
+        "|---|---|---|---|---|",
+    ]
+    for r in trends(table).iter_rows(named=True):
+        fits = [
+            f"{_number(r[f'{fit}_slope'], 3)} +- {_number(r[f'{fit}_error'], 3)}, "
+            f"{_number(r[f'{fit}_scatter'])}"
+            for fit in ("pooled", "within")
+        ]
+        lines.append(
+            f"| {r['model'].upper()} | {THRESHOLDS[r['threshold']]} | {r['runs']} | "
+            + " | ".join(fits)
+            + " |"
+        )
+    lines += [
+        "",
         "| model | f [Hz] | seeds | " + " | ".join(THRESHOLDS.values()) + " | U_ov at 4 m/s^2 [m] "
         "| U_ov / (r Phi_ov) | eq. 9 for onset 0.1 / dilation +1 % |",
         "|---|---|---|" + "---|" * len(THRESHOLDS) + "---|---|---|",
     ]
     for r in stats.iter_rows(named=True):
         cells = [
-            f"{_number(r[f'{n}_mean'])} +- {_number(r[f'{n}_std'])} ({r[f'{n}_n']})"
+            f"{_number(r[f'{n}_median'])} ({_number(r[f'{n}_mean'])} +- "
+            f"{_number(r[f'{n}_std'])}, {r[f'{n}_n']})"
             for n in THRESHOLDS
         ]
         eq9 = []
@@ -219,8 +283,9 @@ def write_markdown(table: pl.DataFrame, stats: pl.DataFrame, path: Path) -> None
         )
     lines += [
         "",
-        "(mean +- standard deviation over the seeds that reached the level, their number in "
-        "brackets; thresholds in m/s^2)",
+        "(thresholds in m/s^2: the median over the seeds, a seed that did not reach the level "
+        "counting as above the others, '-' when half or more did not; in brackets the mean "
+        "+- standard deviation over those that did, and their number)",
         "",
         "| model | seed | f [Hz] | onset 0.1 / 0.5 | dilation +0.5 % / +1 % | U_ov at 4 [m] "
         "| U_ov / (r Phi_ov) | status | wall [s] |",
@@ -291,7 +356,7 @@ def main(argv: list[str] | None = None) -> pl.DataFrame:
     stats = statistics(ok)
     ok.drop("scenes").write_csv(args.out / "embankments_sweep.csv")
     write_markdown(ok, stats, args.out / "embankments_sweep.md")
-    plot_thresholds(ok, stats, args.out / "fig16_embankments.png")
+    plot_thresholds(ok, stats, args.rate * args.duration, args.out / "fig16_embankments.png")
     plot_progress(ok, args.out / "fig16_progress.png")
     print((args.out / "embankments_sweep.md").read_text())
     return table
