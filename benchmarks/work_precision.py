@@ -330,6 +330,8 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+    for method in methods:  # refuse an unknown method before any run
+        with_method(ellipse_scene(args.out), method)
     tables = [
         ladder_table(CASES[name], method, args.out, args.refine)
         for name in args.scenes
