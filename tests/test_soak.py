@@ -15,13 +15,14 @@ import soak  # noqa: E402
 
 @pytest.mark.slow
 def test_a_settled_pile_stays_at_rest():
-    # model_b (432 free disks) for 50,000 steps (1 s): the full run (1e6 steps) measured
-    # a drift of 1.2e-5 m, a kinetic energy below 3e-7 of m g L and no creep after 5 s.
+    # model_b (432 free disks) for 50,000 steps (0.5 s): the full run (1e6 steps, 10 s)
+    # measured a drift of 1.2e-5 m, a kinetic energy below 3e-7 of m g L and no creep
+    # after 5 s.
     numbers = soak.rest("b", 50_000)
     assert numbers["max_drift_over_L"] < 2e-3
     assert numbers["max_kinetic_over_mgL"] < 1e-5
     # The pile relaxes by micrometres in its first seconds (the full run: U_ov of the 432
-    # grains 7.39e-4 m at 2 s, 7.475e-4 m at 10 s and at 20 s, no creep after).
+    # grains 7.76e-4 m at 1 s, 7.471e-4 m at 5 s, 7.475e-4 m at 10 s).
     assert numbers["u_ov_end"] / numbers["grains"] < 5e-6
 
 

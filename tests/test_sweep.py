@@ -24,7 +24,8 @@ import pytest
 
 import deem
 from deem import builders, measure
-from deem.sweep import RunCounter, point_id, points
+from deem._core import PanicException
+from deem.sweep import RunCounter, point_id, points, run_point
 
 DURATION, RECORD = 0.9, 0.01
 GRID = {"frequency": [2.0, 4.0], "a": [0.0075, 0.015]}
@@ -319,3 +320,25 @@ def test_ctrl_c_keeps_the_finished_runs_and_a_resume_completes_the_rest(tmp_path
     assert {path: path.stat().st_mtime_ns for path in finished} == finished
     assert (table["status"] == "ok").all() and table.height == 4
     assert_equal_to_serial(table)
+
+
+def panicking_scene(frequency: float, a: float) -> deem.Scene:
+    """make_scene, except that a = 0.015 at 4 Hz raises what a panic in the kernel raises."""
+    if a == 0.015 and frequency == 4.0:
+        raise PanicException("index out of bounds (a stand-in for a kernel bug)")
+    return make_scene(frequency, a)
+
+
+def test_a_kernel_panic_fails_its_point_only():
+    # pyo3's PanicException is a BaseException: `except Exception` would let one point's
+    # panic end the whole sweep.
+    assert not issubclass(PanicException, Exception)
+    row, result = run_point(
+        panicking_scene,
+        {"frequency": 4.0, "a": 0.015},
+        {"duration": DURATION, "record_every": RECORD, "particles_every": RECORD},
+    )
+    assert row["status"] == "failed" and result is None
+    assert row["error"] == (
+        "make_scene: PanicException: index out of bounds (a stand-in for a kernel bug)"
+    )

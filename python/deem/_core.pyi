@@ -27,6 +27,10 @@ def contact_batch(
     ``DeemError`` for bad kinds, shapes or sizes.
     """
 
+class PanicException(BaseException):
+    """A panic in the kernel (a bug: please report it), as pyo3 raises it. Not an
+    ``Exception``: ``except Exception`` does not catch it."""
+
 class UnstableError(RuntimeError):
     """A run went non-finite or reached a contained pair; the message names the step, the
     time and the particle. The records up to it are kept."""

@@ -35,7 +35,7 @@ import numpy as np
 import polars as pl
 
 from deem import measure as measures
-from deem._core import UnstableError
+from deem._core import PanicException, UnstableError
 from deem.files import atomic_write
 from deem.scenario import Scene, _positive
 from deem.simulation import Result, Simulation, _duration, _threads
@@ -65,6 +65,10 @@ run shorter than a period), ``wall_time`` of the run [s] and ``path``, the run's
 directory (null when no tables were written)."""
 
 _SCALARS = (bool, int, float, str, type(None))
+
+# What fails one point without stopping the sweep: a kernel panic too (pyo3 raises it as
+# a BaseException, so that ``except Exception`` would let it end the whole sweep).
+_FAILURES = (Exception, PanicException)
 
 
 # --- the grid ----------------------------------------------------------------------
@@ -193,7 +197,7 @@ def run_point(
     row = _blank(params)
     try:
         scene = make_scene(**params)
-    except Exception as error:
+    except _FAILURES as error:
         return {**row, "status": "failed", "error": _failure("make_scene", error)}, None
     if not isinstance(scene, Scene):
         error = TypeError(f"make_scene returned {type(scene).__name__}, not a deem.Scene")
@@ -201,7 +205,7 @@ def run_point(
     started = clock.perf_counter()
     try:
         simulation = Simulation(scene, threads)
-    except Exception as error:
+    except _FAILURES as error:
         return {**row, "status": "failed", "error": _failure("scene", error)}, None
     try:
         result = simulation.run(
@@ -210,7 +214,7 @@ def run_point(
     except UnstableError as error:
         row["wall_time"] = clock.perf_counter() - started
         return {**row, "status": "failed", "error": _failure("run", error)}, simulation.result()
-    except Exception as error:
+    except _FAILURES as error:
         return {**row, "status": "failed", "error": _failure("run", error)}, None
     row["wall_time"] = clock.perf_counter() - started
     try:
@@ -221,7 +225,7 @@ def run_point(
                 if name in row:
                     raise ValueError(f"measure column {name!r} clashes with a summary column")
                 row[name] = _scalar(f"measure column {name!r}", value)
-    except Exception as error:
+    except _FAILURES as error:
         return {**row, "status": "failed", "error": _failure("measure", error)}, result
     return {**row, "status": "ok"}, result
 
@@ -338,7 +342,7 @@ def _local(
             for future in as_completed(futures):
                 try:
                     yield futures[future], future.result()
-                except Exception as error:
+                except _FAILURES as error:
                     yield futures[future], error
         except BaseException:
             pool.shutdown(wait=False, cancel_futures=True)
@@ -367,7 +371,7 @@ def _dask(
         for future in dask_completed(futures):
             try:
                 yield futures[future], future.result()
-            except Exception as error:
+            except _FAILURES as error:
                 yield futures[future], error
             future.release()
     except BaseException:

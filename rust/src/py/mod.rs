@@ -14,6 +14,12 @@ fn core_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("DeemError", m.py().get_type::<errors::DeemError>())?;
     m.add("UnstableError", m.py().get_type::<errors::UnstableError>())?;
+    // What a Rust panic raises (a BaseException, as pyo3 makes it): exported so that
+    // Python can catch it by name (deem.sweep records it as a failed point).
+    m.add(
+        "PanicException",
+        m.py().get_type::<pyo3::panic::PanicException>(),
+    )?;
     geometry::register(m)?;
     simulation::register(m)?;
     Ok(())
