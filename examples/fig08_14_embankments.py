@@ -1,6 +1,6 @@
 """Figs. 8-14 of the paper: the 500-grain embankments, model A (ellipses) and B (disks).
 
-    python examples/fig08_14_embankments.py --out out/fig08_14 [--frequencies 2 5 10]
+    python examples/fig08_14_embankments.py --out out/fig08_14 [--frequencies 0 2 5 10]
 
 The paper (section 3) piles 500 ellipses (model A) and 500 disks (model B) into two
 embankments about 25 cm high with 1:2 slopes, bonds their bottom grains to the base and
@@ -17,12 +17,12 @@ size and shape distributions chosen where Figs. 9-11 are not in the text, and
 
 - shaking: horizontal, ``1.97 t sin(2 pi f t)`` [m/s^2] (the paper's 197 gal/s) for
   `DURATION` = 4 s, up to 7.9 m/s^2, past every threshold found;
-- time step `DT`: 5e-5 s for both models (the builders' 1e-5 and 2e-5 s are a tenth of
-  the critical step; docs/paper.md shows that the measures below do not change
-  beyond the run-to-run scatter of a chaotic pile down to 1e-5 s, while model A costs
-  five times less);
-- frequency 0 means a quasi-static push instead: the base acceleration ramps up
-  linearly at the same rate in +x (`ramp`), loading the left face only.
+- frequencies 2, 5 and 10 Hz, and 0: a quasi-static push instead, the base acceleration
+  ramped up linearly at the same rate in +x (`ramp`), loading the left face only;
+- time step `DT`: 5e-5 s for both models, not the builders' 1e-5 s (A) and 2e-5 s (B),
+  a tenth of the critical step: docs/paper.md shows that from 5e-5 s down to 1e-5 s
+  the measures below change no more than a chaotic pile's run-to-run scatter, and
+  model A runs five times faster.
 
 Thresholds of a run (`thresholds`): the surface onset (`deem.measure.onset` over the
 `deem.measure.surface_grains`: the period-mean displacement past a tenth and a half of
@@ -31,10 +31,10 @@ the mean minor axis), the amplitude at which the period-mean area ratio
 4 m/s^2, and U_ov / (r Phi_ov) at the end (r: `deem.measure.rolling_radius`, 1 for pure
 rolling).
 
-Writes under --out: scenes/ (the built piles, reused), runs/<model>_<f>Hz/ (each run,
-reused), fig08_piles.png, fig09_11_distributions.png, fig12_field_a.png,
-fig12_field_b.png, fig13_dilation.png, fig13_progress.png (U_ov against amplitude),
-fig14_uov_phiov.png, and embankments.csv / .md (the table).
+Writes under --out: scenes/ (the built piles, reused), runs/ (each run, reused),
+fig08_piles.png, fig09_11_distributions.png, fig12_field_a.png, fig12_field_b.png,
+fig13_dilation.png, fig13_progress.png (U_ov against amplitude), fig14_uov_phiov.png,
+and embankments.csv / .md (the table).
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ from deem import builders, fields, measure
 MODELS = ("a", "b")
 NAMES = {"a": "model A (ellipses)", "b": "model B (disks)"}
 RATE = 1.97  # [m/s^3], 197 gal/s
-FREQUENCIES = [2.0, 5.0, 10.0]
+FREQUENCIES = [0.0, 2.0, 5.0, 10.0]  # [Hz], 0: the ramp
 DURATION = 4.0  # [s]: up to 7.9 m/s^2
 DT = 5.0e-5  # [s], both models (see the module docstring)
 RECORD = 0.005  # [s] step records
