@@ -256,6 +256,16 @@ def test_dataclasses_name_the_field_and_the_value(make, kind, message):
         ({"step": -3}, ValueError, "scene.step must be >= 0, got -3"),
         ({"step": 1.5}, TypeError, "scene.step must be an integer, got 1.5"),
         (
+            {"contact_method": "pw"},
+            ValueError,
+            "scene.contact_method must be 'chord' or 'perram-wertheim', got 'pw'",
+        ),
+        (
+            {"contact_method": None},
+            TypeError,
+            "scene.contact_method must be 'chord' or 'perram-wertheim', got None",
+        ),
+        (
             {"reference_position": [[0.0, 0.0], [1.0, 1.0]]},
             ValueError,
             "scene.reference_position must have shape [1, 2], got [2, 2]",
@@ -377,7 +387,7 @@ def test_to_flat_has_the_contract_keys_shapes_and_dtypes():
         "history_j": (np.uint32, (2,)),
         "history_spring": (np.float64, (2, 2)),
     }
-    assert set(flat) == set(expected) | {"dt", "excitation", "time", "step"}
+    assert set(flat) == set(expected) | {"dt", "excitation", "time", "step", "contact_method"}
     for key, (dtype, shape) in expected.items():
         assert flat[key].dtype == dtype and flat[key].shape == shape, key
     np.testing.assert_array_equal(flat["shape"], [0, 1])
@@ -438,9 +448,11 @@ def test_bond_fixes_grains_and_drops_their_fixed_pairs():
 
 
 def test_rezero_and_replace():
-    s = scene(time=3.0, step=30000, reference_angle=[1.0])
+    s = scene(time=3.0, step=30000, reference_angle=[1.0], contact_method="perram-wertheim")
     fresh = s.rezero()
     assert (fresh.time, fresh.step, fresh.reference_angle) == (0.0, 0, None)
+    assert fresh.contact_method == "perram-wertheim"
+    assert fresh.remove([]).bond([0]).contact_method == "perram-wertheim"
     shaken = fresh.replace(excitation=deem.Sine(amplitude=1.0, frequency=2.0), material=PAPER)
     assert shaken.material == PAPER and shaken.particles == s.particles
 

@@ -15,16 +15,18 @@ def contact_batch(
     p: npt.NDArray[np.float64],
     q_kind: str,
     q: npt.NDArray[np.float64],
+    method: str = "chord",
 ) -> dict[str, npt.NDArray[np.generic]]:
-    """Contact tests of the pairs ``(p[i], q[i])``; a side with one row is paired with
-    every row of the other.
+    """Contact tests of the pairs ``(p[i], q[i])``, pairs of ellipses (or an ellipse and
+    a disk) by ``method`` (``"chord"`` or ``"perram-wertheim"``); a side with one row is
+    paired with every row of the other.
 
     Kinds and columns: ``"ellipse"`` (x, y, a, b, angle), ``"disk"`` (x, y, r),
     ``"wall"`` (point x, point y, normal x, normal y). Returns ``status`` (int8: 0
     separated, 1 touching, 2 contained), ``overlap`` [n], ``normal`` [n, 2], ``point``
     [n, 2], ``chord`` [n, 2, 2] and ``crossings`` (uint8) [n]; NaN (and 0 crossings)
     where there is no contact or no chord. Raises ``TypeError`` for two walls and
-    ``DeemError`` for bad kinds, shapes or sizes.
+    ``DeemError`` for bad kinds, shapes, sizes or methods.
     """
 
 class UnstableError(RuntimeError):

@@ -6,6 +6,7 @@ The layout (TOML shown; JSON holds the same keys)::
     gravity = [0.0, -9.81]         # [m/s^2], optional
     time = 0.0                     # optional: the excitation clock at the first step [s]
     step = 0                       # optional: the step counter at the first step
+    contact_method = "chord"       # optional: or "perram-wertheim" (docs/geometry.md)
 
     [material]                     # every grain and wall without a material of its own
     density = 2.0e4                # [kg/m^2]; then normal_stiffness, tangential_stiffness,
@@ -85,6 +86,7 @@ _SCENE_KEYS = (
     "gravity",
     "time",
     "step",
+    "contact_method",
     "material",
     "materials",
     "excitation",
@@ -204,6 +206,8 @@ def scene_to_dict(scene: Scene) -> dict[str, Any]:
         data["time"] = scene.time
     if scene.step != 0:
         data["step"] = scene.step
+    if scene.contact_method != "chord":
+        data["contact_method"] = scene.contact_method
     data["material"] = _material_dict(scene.material)
     particles = [grain(p) for p in scene.particles]
     walls = [wall(w) for w in scene.walls]
@@ -294,6 +298,7 @@ def scene_from_dict(data: object) -> Scene:
             "gravity",
             "time",
             "step",
+            "contact_method",
             "reference_position",
             "reference_angle",
             "continuation",

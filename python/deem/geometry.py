@@ -3,13 +3,24 @@
 `contact` tests one pair of `Ellipse`, `Disk` or `Wall` objects; `contact_batch` tests
 many pairs given as arrays, in one call. Conventions: ``overlap > 0`` means the shapes
 touch; ``normal`` is a unit vector from the first shape to the second; ``point`` is the
-contact point (the chord midpoint). One shape wholly inside the other is reported as
-`Contained` (status `CONTAINED`), never as a contact with zero overlap.
+contact point. One shape wholly inside the other is reported as `Contained` (status
+`CONTAINED`), never as a contact with zero overlap.
+
+Pairs of two ellipses (or an ellipse and a disk) are solved by ``method``
+(`deem.scenario.CONTACT_METHODS`, docs/geometry.md): ``"chord"``, the paper's (normal
+perpendicular to the chord through the two boundary intersections, point at its
+midpoint), or ``"perram-wertheim"`` (the common normal where the two ellipses, scaled
+about their centers, just touch; point there). Both take the overlap of the shapes'
+projections on the normal; disk–disk and wall pairs use their closed forms.
 
 >>> from deem import Ellipse
 >>> c = contact(Ellipse(0.0, 0.0, a=2.0, b=1.0), Ellipse(0.0, 1.9, a=2.0, b=1.0))
 >>> round(c.overlap, 12), [round(x, 12) for x in c.normal], c.crossings
 (0.1, [0.0, 1.0], 2)
+>>> c = contact(Ellipse(0.0, 0.0, a=2.0, b=1.0), Ellipse(2.5, 0.0, a=1.0, b=1.0),
+...             method="perram-wertheim")
+>>> round(c.overlap, 12), [round(x, 12) for x in c.point], c.chord
+(0.5, [1.666666666667, 0.0], None)
 """
 
 from __future__ import annotations
@@ -21,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from deem import _core
-from deem.scenario import Disk, Ellipse, Shape, Wall
+from deem.scenario import Disk, Ellipse, Shape, Wall, _contact_method
 
 Kind = Literal["ellipse", "disk", "wall"]
 
@@ -43,12 +54,13 @@ class Contact:
         overlap: overlap depth along ``normal`` [m], >= 0.
         normal: unit normal from the first shape to the second.
         point: contact point [m], world coordinates.
-        chord: for pairs of ellipses (or an ellipse and a disk), the two boundary
-            intersections [m] that define the normal, counter-clockwise along the first
-            shape's boundary; ``None`` for the closed-form pairs (disk–disk, walls).
+        chord: for pairs of ellipses (or an ellipse and a disk) by the chord method, the
+            two boundary intersections [m] that define the normal, counter-clockwise
+            along the first shape's boundary; ``None`` for Perram–Wertheim and the
+            closed-form pairs (disk–disk, walls).
         crossings: number of boundary crossings the chord method found (2, or 4 for
             deeply crossed elongated ellipses, where a documented fallback picks the
-            chord); 0 for closed-form pairs.
+            chord); 0 for Perram–Wertheim and closed-form pairs.
     """
 
     overlap: float
@@ -97,11 +109,13 @@ def _row(shape: Shape) -> tuple[Kind, list[float]]:
     raise TypeError(f"shape must be an Ellipse, Disk or Wall, got {shape!r}")
 
 
-def contact(p: Shape, q: Shape) -> Contact | Contained | None:
+def contact(p: Shape, q: Shape, method: str = "chord") -> Contact | Contained | None:
     """The contact of shapes ``p`` and ``q``, in this order.
 
     Args:
         p, q: `Ellipse`, `Disk` or `Wall` objects (not both walls).
+        method: ``"chord"`` or ``"perram-wertheim"``, for pairs of ellipses (or an
+            ellipse and a disk).
 
     Returns:
         ``None`` if they do not touch, `Contained` if one lies inside the other, else
@@ -109,9 +123,10 @@ def contact(p: Shape, q: Shape) -> Contact | Contained | None:
 
     Raises:
         TypeError: for something that is not a shape, or two walls.
+        ValueError: for an unknown ``method``.
     """
     (kp, rp), (kq, rq) = _row(p), _row(q)
-    res = contact_batch(kp, [rp], kq, [rq])
+    res = contact_batch(kp, [rp], kq, [rq], method=method)
     status = int(res.status[0])
     if status == SEPARATED:
         return None
@@ -132,7 +147,9 @@ def contact(p: Shape, q: Shape) -> Contact | Contained | None:
     )
 
 
-def contact_batch(p_kind: Kind, p: npt.ArrayLike, q_kind: Kind, q: npt.ArrayLike) -> ContactBatch:
+def contact_batch(
+    p_kind: Kind, p: npt.ArrayLike, q_kind: Kind, q: npt.ArrayLike, method: str = "chord"
+) -> ContactBatch:
     """Contact tests of the pairs ``(p[i], q[i])``, all computed in Rust.
 
     Args:
@@ -148,12 +165,14 @@ def contact_batch(p_kind: Kind, p: npt.ArrayLike, q_kind: Kind, q: npt.ArrayLike
     Raises:
         TypeError: for two walls.
         ValueError (`deem._core.DeemError`): for a bad kind, a wrong number of columns
-            or rows, or an invalid shape (the message names the row and the field).
+            or rows, or an invalid shape (the message names the row and the field);
+            ValueError for an unknown ``method``.
 
     >>> b = contact_batch("disk", [[0.0, 0.0, 1.0]], "disk", [[1.5, 0.0, 1.0], [3.0, 0.0, 1.0]])
     >>> b.status.tolist(), float(b.overlap[0])
     ([1, 0], 0.5)
     """
+    _contact_method("method", method)
     for name, kind in (("p_kind", p_kind), ("q_kind", q_kind)):
         if not isinstance(kind, str):
             raise TypeError(f"{name} must be 'ellipse', 'disk' or 'wall', got {kind!r}")
@@ -162,4 +181,4 @@ def contact_batch(p_kind: Kind, p: npt.ArrayLike, q_kind: Kind, q: npt.ArrayLike
     for name, arr in (("p", a), ("q", b)):
         if arr.ndim != 2:
             raise ValueError(f"{name} must be a 2-D array [n, k], got shape {arr.shape}")
-    return ContactBatch(**_core.contact_batch(p_kind, a, q_kind, b))
+    return ContactBatch(**_core.contact_batch(p_kind, a, q_kind, b, method))

@@ -690,6 +690,20 @@ def _tuple_of(owner: str, value: object, kinds: type | tuple[type, ...], what: s
     return items
 
 
+#: The ways a pair of two ellipses (or an ellipse and a disk) can be solved
+#: (docs/geometry.md): the paper's chord method (the default) and the Perram–Wertheim
+#: contact function. Disk–disk and wall pairs always use their closed forms.
+CONTACT_METHODS = ("chord", "perram-wertheim")
+
+
+def _contact_method(owner: str, value: object) -> str:
+    """``value`` if it names a contact method, else an error naming ``owner``."""
+    if not isinstance(value, str) or value not in CONTACT_METHODS:
+        error = ValueError if isinstance(value, str) else TypeError
+        raise error(f"{owner} must be 'chord' or 'perram-wertheim', got {value!r}")
+    return value
+
+
 #: The keys of the kernel's exact continuation state (docs/core-interface.md), with the
 #: dtype and the columns of each (0: one dimension, None: a scalar).
 CONTINUATION_KEYS: dict[str, tuple[type, int | None]] = {
@@ -745,6 +759,9 @@ class Scene:
             origin, each preload's contact normal, point and chord; `CONTINUATION_KEYS`,
             docs/core-interface.md), so that a run continues bit for bit; None (the
             default) recomputes them from the state.
+        contact_method: how pairs of two ellipses (or an ellipse and a disk) are solved,
+            ``"chord"`` (the paper's, the default) or ``"perram-wertheim"``
+            (`CONTACT_METHODS`, docs/geometry.md).
 
     A scene carried over from a run (`deem.Simulation.state`) holds the clock, the
     references, the contact history and the continuation; `rezero` starts a new
@@ -769,6 +786,7 @@ class Scene:
     reference_position: np.ndarray | None = None
     reference_angle: np.ndarray | None = None
     continuation: dict[str, Any] | None = None
+    contact_method: str = "chord"
 
     def __post_init__(self) -> None:
         if not isinstance(self.material, Material):
@@ -819,6 +837,7 @@ class Scene:
         object.__setattr__(self, "preloads", preloads)
         if self.continuation is not None:
             object.__setattr__(self, "continuation", _continuation(self.continuation))
+        _contact_method("scene.contact_method", self.contact_method)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Scene):
@@ -889,6 +908,7 @@ class Scene:
         ).reshape(k, 2)
         flat["time"] = self.time
         flat["step"] = self.step
+        flat["contact_method"] = self.contact_method
         if self.reference_position is not None:
             flat["reference_position"] = np.array(self.reference_position)
         if self.reference_angle is not None:
@@ -954,6 +974,7 @@ class Scene:
             continuation=(
                 {key: flat[key] for key in CONTINUATION_KEYS} if "time_origin" in flat else None
             ),
+            contact_method=flat.get("contact_method", "chord"),
         )
 
     # --- editing -------------------------------------------------------------------

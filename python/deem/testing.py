@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 
 from deem.checks import critical_time_step
 from deem.scenario import (
+    CONTACT_METHODS,
     Accelerogram,
     Disk,
     Ellipse,
@@ -170,6 +171,7 @@ def scenes(draw, max_particles: int = 5, max_walls: int = 3) -> Scene:
         if carried
         else None,
         reference_angle=np.array([p.angle for p in particles]) if carried else None,
+        contact_method=draw(st.sampled_from(CONTACT_METHODS)),
     )
 
 
@@ -207,5 +209,6 @@ def runnable_scenes(draw, max_particles: int = 4) -> Scene:
         dt=1.0,
         walls=[Wall(point=(0.0, 0.0), normal=(0.0, 1.0))],
         excitation=draw(excitations()),
+        contact_method=draw(st.sampled_from(CONTACT_METHODS)),
     )
     return scene.replace(dt=draw(_positive(0.01, 0.1)) * critical_time_step(scene))

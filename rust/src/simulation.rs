@@ -141,6 +141,7 @@ impl Simulation {
                 angular_acceleration: p.angular_acceleration.clone(),
                 contacts,
             }),
+            contact_method: w.contact_method,
         }
     }
 }

@@ -6,22 +6,28 @@
 //!   projections onto `normal`.
 //! - `normal` is a unit vector pointing from the first argument to the second
 //!   (for a wall, from the particle into the wall, i.e. minus the wall's normal).
-//! - `point` is the contact point in world coordinates: the midpoint of the chord
-//!   between the two boundary intersections.
+//! - `point` is the contact point in world coordinates: for the chord method the
+//!   midpoint of the chord between the two boundary intersections; for
+//!   Perram–Wertheim where the two shapes, scaled about their centers, just touch.
 //! - One shape wholly inside the other is `Contained`, never a contact.
+//!
+//! Pairs of two ellipses (or an ellipse and a disk) go through the scene's
+//! [`ContactMethod`]; disk–disk and wall pairs always use their closed forms.
 
 mod disk_disk;
 mod disk_wall;
 mod dispatch;
 mod ellipse_ellipse;
 mod ellipse_wall;
+mod perram_wertheim;
 mod quartic;
 
 pub use disk_disk::disk_disk;
 pub use disk_wall::disk_wall;
-pub use dispatch::{shape_contact, shape_contact_warm, AnyContact, Shape};
+pub use dispatch::{shape_contact, shape_contact_by, shape_contact_warm, AnyContact, Shape, Warm};
 pub use ellipse_ellipse::{disk_ellipse, ellipse_disk, ellipse_ellipse, EllipseContact};
 pub use ellipse_wall::ellipse_wall;
+pub use perram_wertheim::perram_wertheim;
 
 use crate::math::{Real, Vector};
 
@@ -34,6 +40,37 @@ pub struct Contact {
     pub normal: Vector,
     /// Contact point, world coordinates [m].
     pub point: Vector,
+}
+
+/// How a pair of two ellipses (or an ellipse and a disk) is solved
+/// (docs/geometry.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ContactMethod {
+    /// The paper's chord method: the normal is perpendicular to the chord through the
+    /// two boundary intersections ([`ellipse_ellipse`]).
+    #[default]
+    Chord,
+    /// The Perram–Wertheim contact function: the normal is the common normal of the
+    /// two ellipses scaled about their centers until they just touch
+    /// ([`perram_wertheim`]).
+    PerramWertheim,
+}
+
+impl ContactMethod {
+    /// The method's name in scene files and the Python API.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactMethod::Chord => "chord",
+            ContactMethod::PerramWertheim => "perram-wertheim",
+        }
+    }
+
+    /// The method of a name, `None` for an unknown one.
+    pub fn from_name(name: &str) -> Option<Self> {
+        [ContactMethod::Chord, ContactMethod::PerramWertheim]
+            .into_iter()
+            .find(|m| m.name() == name)
+    }
 }
 
 /// What a pair test found.

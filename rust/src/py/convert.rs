@@ -6,6 +6,7 @@ use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyDictMethods};
 
+use crate::contact::ContactMethod;
 use crate::error::DeemError;
 use crate::excitation::Excitation;
 use crate::law::Material;
@@ -156,6 +157,17 @@ fn excitation(dict: &Bound<'_, PyDict>) -> PyResult<Excitation> {
     })
 }
 
+/// The `method` of a name (`field` names it in the error).
+pub fn contact_method(field: &str, name: &str) -> Result<ContactMethod, DeemError> {
+    ContactMethod::from_name(name).ok_or_else(|| {
+        DeemError::invalid(
+            field,
+            "must be 'chord' or 'perram-wertheim'",
+            format!("{name:?}"),
+        )
+    })
+}
+
 /// The keys of a running simulation's exact state (`Resume`): all or none.
 const RESUME_KEYS: [&str; 9] = [
     "time_origin",
@@ -301,6 +313,11 @@ pub fn scene_from_flat(flat: &Bound<'_, PyDict>) -> PyResult<SceneSpec> {
         })
         .collect();
     let resume = resume(flat, shape.len(), hi.len())?;
+    let method: Option<String> = scalar(flat, "contact_method", "a string")?;
+    let contact_method = match method {
+        Some(name) => contact_method("contact_method", &name)?,
+        None => ContactMethod::Chord,
+    };
     Ok(SceneSpec {
         particles,
         walls,
@@ -315,6 +332,7 @@ pub fn scene_from_flat(flat: &Bound<'_, PyDict>) -> PyResult<SceneSpec> {
         time: scalar(flat, "time", "a number")?.unwrap_or(0.0),
         step: scalar(flat, "step", "a non-negative integer")?.unwrap_or(0),
         resume,
+        contact_method,
     })
 }
 
@@ -464,6 +482,7 @@ pub fn scene_to_flat<'py>(py: Python<'py>, spec: &SceneSpec) -> PyResult<Bound<'
     d.set_item("reference_angle", angles.into_pyarray(py))?;
     d.set_item("time", spec.time)?;
     d.set_item("step", spec.step)?;
+    d.set_item("contact_method", spec.contact_method.name())?;
     if let Some(r) = &spec.resume {
         d.set_item("time_origin", r.origin.0)?;
         d.set_item("step_origin", r.origin.1)?;

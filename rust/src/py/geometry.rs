@@ -6,7 +6,8 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::contact::{shape_contact, Proximity, Shape};
+use super::convert::contact_method;
+use crate::contact::{shape_contact_by, Proximity, Shape};
 use crate::error::DeemError;
 use crate::math::Vector;
 use crate::shape::{Disk, Ellipse, Wall};
@@ -52,18 +53,21 @@ fn parse_side(side: &str, kind: &str, rows: ArrayView2<'_, f64>) -> Result<Vec<S
         .collect()
 }
 
-/// Contact tests of the pairs `(p[i], q[i])`; a side with one row is paired with every
-/// row of the other. Returns a dict of arrays: `status` (int8: 0 separated, 1 touching,
+/// Contact tests of the pairs `(p[i], q[i])`, ellipse pairs by `method` (`"chord"` or
+/// `"perram-wertheim"`); a side with one row is paired with every row of the other. Returns a dict of arrays: `status` (int8: 0 separated, 1 touching,
 /// 2 contained), `overlap` [n], `normal` [n, 2], `point` [n, 2], `chord` [n, 2, 2],
 /// `crossings` (uint8) [n]; NaN (and 0 crossings) where there is no contact or no chord.
 #[pyfunction]
+#[pyo3(signature = (p_kind, p, q_kind, q, method = "chord"))]
 pub fn contact_batch<'py>(
     py: Python<'py>,
     p_kind: &str,
     p: PyReadonlyArray2<'py, f64>,
     q_kind: &str,
     q: PyReadonlyArray2<'py, f64>,
+    method: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let method = contact_method("method", method)?;
     if p_kind == "wall" && q_kind == "wall" {
         return Err(PyTypeError::new_err(
             "a wall-wall pair has no contact: one side must be an ellipse or a disk",
@@ -93,7 +97,7 @@ pub fn contact_batch<'py>(
         for i in 0..n {
             let (a, b) = (&ps[i.min(ps.len() - 1)], &qs[i.min(qs.len() - 1)]);
             // Wall-wall was refused above, so every pair has a kernel.
-            match shape_contact(a, b) {
+            match shape_contact_by(a, b, method, None) {
                 Some(Proximity::Touching(c)) => {
                     status[i] = TOUCHING;
                     overlap[i] = c.contact.overlap;

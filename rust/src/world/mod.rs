@@ -5,7 +5,7 @@ pub mod particles;
 pub mod spec;
 
 use crate::broadphase::{Bodies, Grid};
-use crate::contact::Proximity;
+use crate::contact::{ContactMethod, Proximity};
 use crate::error::DeemError;
 use crate::excitation::Excitation;
 use crate::integrate;
@@ -46,6 +46,8 @@ pub struct World {
     pub pairs: Vec<PairSlot>,
     /// How many times the candidate list was rebuilt.
     pub rebuilds: u64,
+    /// How ellipse pairs are solved.
+    pub contact_method: ContactMethod,
     laws: Vec<LinearDashpot>,
     /// The clock's origin `(time, step)`: time is `origin.0 + (step - origin.1) dt`.
     pub origin: (Real, u64),
@@ -96,6 +98,7 @@ impl World {
             step: spec.step,
             pairs: Vec::new(),
             rebuilds: 0,
+            contact_method: spec.contact_method,
             laws,
             origin: spec
                 .resume
@@ -154,7 +157,10 @@ impl World {
             if slot.key() != (h.i, h.j) {
                 continue;
             }
-            if let Proximity::Touching(c) = pairs::geometry(slot, &self.particles, &self.walls) {
+            let method = self.contact_method;
+            if let Proximity::Touching(c) =
+                pairs::geometry(slot, &self.particles, &self.walls, method)
+            {
                 slot.spring = -h.spring.dot(&perp(c.normal));
                 slot.normal = c.normal;
                 slot.point = c.point;
@@ -201,6 +207,7 @@ impl World {
             wall_material: &self.wall_material,
             laws: &self.laws,
             materials: self.materials.len(),
+            method: self.contact_method,
             dt: self.dt,
             advance,
         };

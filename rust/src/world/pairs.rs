@@ -3,7 +3,7 @@
 //! can be evaluated in parallel and summed onto the grains in a fixed order.
 
 use super::particles::Particles;
-use crate::contact::{shape_contact_warm, Contact, Proximity, Shape};
+use crate::contact::{shape_contact_by, Contact, ContactMethod, Proximity, Shape, Warm};
 use crate::law::LinearDashpot;
 use crate::math::{cross, perp, Real, Vector};
 use crate::shape::Wall;
@@ -100,6 +100,8 @@ pub struct PairContext<'a> {
     pub laws: &'a [LinearDashpot],
     /// The number of materials.
     pub materials: usize,
+    /// How ellipse pairs are solved.
+    pub method: ContactMethod,
     /// Time step [s].
     pub dt: Real,
     /// Whether the tangential springs take the increment of the step just made (false
@@ -107,18 +109,27 @@ pub struct PairContext<'a> {
     pub advance: bool,
 }
 
-/// The geometry of a pair where the grains are now; an ellipse pair that touched at the
-/// last evaluation warm-starts from its chord, and keeps the new one.
+/// The geometry of a pair where the grains are now, by `method`; an ellipse pair that
+/// touched at the last evaluation warm-starts from its chord (chord method; it keeps
+/// the new one) or its normal (Perram–Wertheim).
 #[inline]
-pub fn geometry(slot: &mut PairSlot, p: &Particles, walls: &[Wall]) -> Proximity {
+pub fn geometry(
+    slot: &mut PairSlot,
+    p: &Particles,
+    walls: &[Wall],
+    method: ContactMethod,
+) -> Proximity {
     let (i, j, n) = (slot.i as usize, slot.j as usize, p.len());
     let other = if j >= n {
         Shape::Wall(walls[j - n])
     } else {
         p.shape(j)
     };
-    let warm = slot.touching.then_some(&slot.chord);
-    match shape_contact_warm(&p.shape(i), &other, warm) {
+    let warm = slot.touching.then_some(Warm {
+        chord: &slot.chord,
+        normal: slot.normal,
+    });
+    match shape_contact_by(&p.shape(i), &other, method, warm) {
         Some(Proximity::Touching(c)) => {
             if let Some(chord) = c.chord {
                 slot.chord = chord;
@@ -152,7 +163,7 @@ pub fn geometry(slot: &mut PairSlot, p: &Particles, walls: &[Wall]) -> Proximity
 pub fn evaluate(slot: &mut PairSlot, cx: &PairContext) {
     let p = cx.particles;
     let (i, j, n) = (slot.i as usize, slot.j as usize, p.len());
-    let c: Contact = match geometry(slot, p, cx.walls) {
+    let c: Contact = match geometry(slot, p, cx.walls, cx.method) {
         Proximity::Touching(c) => c,
         Proximity::Separated => return slot.release(),
         Proximity::Contained => {

@@ -1,6 +1,7 @@
 //! `SceneSpec`: a scene as plain Rust data (the flat dict of docs/core-interface.md),
 //! checked field by field before a `World` is built from it.
 
+use crate::contact::ContactMethod;
 use crate::error::DeemError;
 use crate::excitation::Excitation;
 use crate::law::Material;
@@ -150,6 +151,8 @@ pub struct SceneSpec {
     /// The exact state of a simulation to continue (`None`: the forces and accelerations
     /// are computed from the state, the clock starts at `time`).
     pub resume: Option<Resume>,
+    /// How pairs of two ellipses (or an ellipse and a disk) are solved.
+    pub contact_method: ContactMethod,
 }
 
 impl SceneSpec {
@@ -174,6 +177,7 @@ impl SceneSpec {
             time: 0.0,
             step: 0,
             resume: None,
+            contact_method: ContactMethod::Chord,
         }
     }
 

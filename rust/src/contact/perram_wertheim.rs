@@ -1,0 +1,356 @@
+//! Ellipse–ellipse contact by the Perram–Wertheim contact function, the better-posed
+//! alternative to the chord method (docs/geometry.md, "The Perram–Wertheim method").
+//!
+//! J. W. Perram & M. S. Wertheim, J. Comput. Phys. 58 (1985) 409; A. Donev,
+//! S. Torquato & F. H. Stillinger, J. Comput. Phys. 202 (2005) 737. With `A`, `B` the
+//! shape matrices (`(x - c)^T A (x - c) = 1` on the boundary) and `r = c_q - c_p`,
+//!
+//! `F(lambda) = lambda (1 - lambda) r^T C^-1 r`, `C = (1 - lambda) A^-1 + lambda B^-1`,
+//!
+//! is maximised over `lambda` in `[0, 1]`; `mu = sqrt(max F)` is the factor by which
+//! both ellipses, scaled about their centers, just touch (`mu < 1`: they overlap), at
+//! the point `x` where the scaled copies touch, with the common normal
+//! `n ∝ C^-1 r ∝ A (x - c_p)`.
+//!
+//! In 2D every piece is closed form. `adj` is linear on 2x2 matrices, so
+//! `m = adj(C) r = (1 - lambda) m_p + lambda m_q` with `m_p = adj(A^-1) r`,
+//! `m_q = adj(B^-1) r`. `dF/dlambda = ((1 - lambda)^2 h_p(m)^2 - lambda^2 h_q(m)^2) / det(C)^2`
+//! (`h` the support function of the unnormalised `m`): the maximum is where
+//! `(1 - lambda) h_p(n) = lambda h_q(n)`. In `rho = lambda / (1 - lambda)` (free of
+//! the cancellation in `1 - lambda` when `q` is much smaller than `p`), with
+//! `m ∝ m_p + rho m_q`, that is the root of
+//! `R(rho) = h_p(m)^2 - rho^2 h_q(m)^2 = Q_p(rho) - rho^2 Q_q(rho)`, where `Q_p`, `Q_q`
+//! are quadratics in `rho` with positive coefficients (using
+//! `A^-1 adj(A^-1) = det(A^-1) I`), so each is evaluated to a few ulps. `R(0) > 0`,
+//! `R -> -inf`, and `F` is strictly concave (Perram & Wertheim), so the root is unique.
+
+use super::ellipse_ellipse::ellipse_ellipse;
+use super::{Contact, Proximity};
+use crate::math::{perp, Real, Vector};
+use crate::shape::Ellipse;
+
+/// Newton steps at most; from a cold guess 3-6 are typical, warm 1-2.
+const MAX_STEPS: usize = 60;
+
+/// `A^-1 x` for ellipse `e` (`A` its shape matrix): `a^2 (x.e1) e1 + b^2 (x.e2) e2`.
+#[inline]
+fn inverse_shape(e: &Ellipse, x: Vector) -> Vector {
+    let e2 = perp(e.axis);
+    e.axis * (e.a * e.a * x.dot(&e.axis)) + e2 * (e.b * e.b * x.dot(&e2))
+}
+
+/// `adj(A^-1) x = b^2 (x.e1) e1 + a^2 (x.e2) e2` for ellipse `e`.
+#[inline]
+fn adjugate_inverse_shape(e: &Ellipse, x: Vector) -> Vector {
+    let e2 = perp(e.axis);
+    e.axis * (e.b * e.b * x.dot(&e.axis)) + e2 * (e.a * e.a * x.dot(&e2))
+}
+
+/// `h_e(x)^2 = x^T A^-1 x` for an unnormalised `x`.
+#[inline]
+fn support2(e: &Ellipse, x: Vector) -> Real {
+    let (s, t) = (e.a * x.dot(&e.axis), e.b * x.dot(&perp(e.axis)));
+    s * s + t * t
+}
+
+/// `R(rho)` and `R'(rho)` from the coefficients `[alpha, beta, gamma]` of
+/// `Q(rho) = alpha + 2 beta rho + gamma rho^2` for `p` and for `q`.
+#[inline]
+fn stationarity(qp: &[Real; 3], qq: &[Real; 3], rho: Real) -> (Real, Real) {
+    let quad = |c: &[Real; 3]| {
+        (
+            c[0] + rho * (2.0 * c[1] + rho * c[2]),
+            2.0 * (c[1] + rho * c[2]),
+        )
+    };
+    let ((vp, dp), (vq, dq)) = (quad(qp), quad(qq));
+    (vp - rho * rho * vq, dp - rho * (2.0 * vq + rho * dq))
+}
+
+/// The root `rho* > 0` of `R` by Newton's method from `rho`, safeguarded by a bracket
+/// (`R > 0` below the root, `< 0` above it): a step leaving the bracket is replaced by
+/// bisection (geometric while the bracket is unbounded above).
+fn solve(qp: &[Real; 3], qq: &[Real; 3], mut rho: Real) -> Real {
+    let (mut lo, mut hi) = (0.0, Real::INFINITY);
+    let mut close = false;
+    for _ in 0..MAX_STEPS {
+        let (r, dr) = stationarity(qp, qq, rho);
+        if r > 0.0 {
+            lo = rho;
+        } else if r < 0.0 {
+            hi = rho;
+        } else {
+            return rho;
+        }
+        let newton = rho - r / dr;
+        let next = if newton >= lo && newton <= hi {
+            newton
+        } else if hi.is_finite() {
+            0.5 * (lo + hi)
+        } else {
+            2.0 * rho
+        };
+        // Quadratic convergence: once a step is below 1e-8 the next one leaves an
+        // error at rounding, so take it and stop.
+        let step = (next - rho).abs();
+        rho = next;
+        if close || step <= Real::EPSILON * rho {
+            break;
+        }
+        close = step <= 1e-8 * rho;
+    }
+    rho
+}
+
+/// Contact of ellipses `p` and `q` by the Perram–Wertheim contact function (see the
+/// module doc), a well-posed smooth function of the pair everywhere but at coincident
+/// centers.
+///
+/// - `normal`: the common normal `n ∝ C^-1 r` of the two ellipses scaled by `mu` about
+///   their centers where they touch; equivalently the direction `u` that maximises
+///   `r.u / (h_p(u) + h_q(u))`, whose maximum is `mu`. `normal . (c_q - c_p) > 0`
+///   always.
+/// - `overlap`: the overlap of the projections on the normal,
+///   `h_p(n) + h_q(n) - n . (c_q - c_p)`, which at the PW normal equals
+///   `(1 - mu) (h_p(n) + h_q(n))`; for disks `r_p + r_q - |c_q - c_p|`.
+/// - `point`: where the scaled copies touch, `c_p + mu A^-1 n / h_p(n)` (equally
+///   `c_q - mu B^-1 n / h_q(n)`; the mean of the two is returned): inside both
+///   ellipses when they overlap, on both boundaries at tangency; for disks at
+///   `r_p / (r_p + r_q)` of the way from `c_p` to `c_q`.
+///
+/// Cheap rejections first: bounding circles, then the support functions along the
+/// center line (`mu >= |r| / (h_p(r^) + h_q(r^))`), which also give the cold guess
+/// `rho = h_p(r^) / h_q(r^)`, exact for disks. `warm`: the pair's normal at the last
+/// step, from which the guess `rho = h_p(n) / h_q(n)` is usually within a few ulps.
+///
+/// `Separated` when `mu >= 1`. A pair whose projections on the normal nest (one
+/// interval inside the other) may be one shape inside the other: the chord method's
+/// crossing count decides (`Contained`, or a contact); it never runs for a sane
+/// overlap. Coincident centers take the normal `+x`.
+#[inline]
+pub fn perram_wertheim(p: &Ellipse, q: &Ellipse, warm: Option<Vector>) -> Proximity {
+    let r = q.center - p.center;
+    let d2 = r.norm_squared();
+    let reach = p.bounding_radius() + q.bounding_radius();
+    if d2 >= reach * reach {
+        return Proximity::Separated;
+    }
+    let dist = d2.sqrt();
+    let u = if dist > 0.0 {
+        r * (1.0 / dist)
+    } else {
+        Vector::new(1.0, 0.0)
+    };
+    let (hp, hq) = (p.support(u), q.support(u));
+    if dist >= hp + hq {
+        return Proximity::Separated;
+    }
+    pw_contact(
+        p,
+        q,
+        r,
+        warm.map_or(hp / hq, |n| p.support(n) / q.support(n)),
+    )
+}
+
+/// The PW contact of a pair that passed the cheap rejections (`r = c_q - c_p`), from
+/// the guess `rho`. NOTE: out of line, so that the rejections inline into the caller.
+#[inline(never)]
+fn pw_contact(p: &Ellipse, q: &Ellipse, r: Vector, rho: Real) -> Proximity {
+    let (mp, mq) = (adjugate_inverse_shape(p, r), adjugate_inverse_shape(q, r));
+    let (kp, kq) = (r.dot(&mp), r.dot(&mq));
+    let (dp, dq) = (p.a * p.a * p.b * p.b, q.a * q.a * q.b * q.b);
+    // h_p(m_p + rho m_q)^2 and h_q(...)^2: m_p^T A^-1 m_p = det(A^-1) r.m_p and
+    // m_p^T A^-1 m_q = det(A^-1) r.m_q, likewise for q.
+    let qp = [dp * kp, dp * kq, support2(p, mq)];
+    let qq = [support2(q, mp), dq * kp, dq * kq];
+    let normal = if kp > 0.0 && kq > 0.0 {
+        let rho = solve(&qp, &qq, rho);
+        let m = mp + mq * rho;
+        m * (1.0 / m.norm())
+    } else {
+        Vector::new(1.0, 0.0)
+    };
+    let (hp, hq) = (p.support(normal), q.support(normal));
+    let rn = normal.dot(&r);
+    let overlap = hp + hq - rn;
+    if overlap <= 0.0 {
+        return Proximity::Separated;
+    }
+    if rn <= (hp - hq).abs() && ellipse_ellipse(p, q, None) == Proximity::Contained {
+        return Proximity::Contained;
+    }
+    let mu = rn / (hp + hq);
+    let from_p = p.center + inverse_shape(p, normal) * (mu / hp);
+    let from_q = q.center - inverse_shape(q, normal) * (mu / hq);
+    Proximity::Touching(Contact {
+        overlap,
+        normal,
+        point: (from_p + from_q) * 0.5,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::disk_disk;
+    use crate::shape::Disk;
+
+    fn ell(x: Real, y: Real, a: Real, b: Real, angle: Real) -> Ellipse {
+        Ellipse::new(Vector::new(x, y), a, b, angle).unwrap()
+    }
+
+    fn contact(p: &Ellipse, q: &Ellipse) -> Contact {
+        match perram_wertheim(p, q, None) {
+            Proximity::Touching(c) => c,
+            other => panic!("expected a contact, got {other:?}"),
+        }
+    }
+
+    /// `max F` by golden-section search on the defining formula, with `C^-1` by
+    /// explicit 2x2 inversion: an independent check of the closed-form solve.
+    fn brute_mu(p: &Ellipse, q: &Ellipse) -> Real {
+        let inv = |e: &Ellipse| {
+            let (c, s) = (e.axis.x, e.axis.y);
+            let (a2, b2) = (e.a * e.a, e.b * e.b);
+            [
+                a2 * c * c + b2 * s * s,
+                (a2 - b2) * c * s,
+                a2 * s * s + b2 * c * c,
+            ]
+        };
+        let (ai, bi) = (inv(p), inv(q));
+        let r = q.center - p.center;
+        let f = |l: Real| {
+            let c: Vec<Real> = (0..3).map(|k| (1.0 - l) * ai[k] + l * bi[k]).collect();
+            let det = c[0] * c[2] - c[1] * c[1];
+            let quad = (c[2] * r.x * r.x - 2.0 * c[1] * r.x * r.y + c[0] * r.y * r.y) / det;
+            l * (1.0 - l) * quad
+        };
+        let g = (5.0_f64.sqrt() - 1.0) / 2.0;
+        let (mut a, mut b) = (0.0, 1.0);
+        for _ in 0..200 {
+            let (x1, x2) = (b - g * (b - a), a + g * (b - a));
+            if f(x1) < f(x2) {
+                a = x1;
+            } else {
+                b = x2;
+            }
+        }
+        f(0.5 * (a + b)).sqrt()
+    }
+
+    #[test]
+    fn circles_match_the_disk_closed_form() {
+        // r_p = 1, r_q = 2, centers 2.9 apart: overlap 0.1, normal along the center
+        // line, point at 1/3 of the way (where the copies scaled by 2.9/3 touch).
+        let u = Vector::new(0.6, 0.8);
+        let (p, q) = (
+            ell(0.0, 0.0, 1.0, 1.0, 0.3),
+            ell(1.74, 2.32, 2.0, 2.0, -1.0),
+        );
+        let c = contact(&p, &q);
+        let disks = disk_disk(
+            &Disk::new(p.center, 1.0).unwrap(),
+            &Disk::new(q.center, 2.0).unwrap(),
+        )
+        .contact()
+        .unwrap();
+        assert!((c.overlap - disks.overlap).abs() < 8.0 * Real::EPSILON);
+        assert!((c.overlap - 0.1).abs() < 8.0 * Real::EPSILON);
+        assert!((c.normal - u).norm() < 4.0 * Real::EPSILON);
+        assert!((c.point - u * (2.9 / 3.0)).norm() < 8.0 * Real::EPSILON);
+    }
+
+    #[test]
+    fn aligned_ellipses_by_hand() {
+        // p = 2:1 at the origin, q = 1:1 circle of radius 1 at (2.5, 0): along the
+        // major axis, mu = 2.5 / (2 + 1), normal +x, overlap 0.5, point at mu * 2.
+        let c = contact(&ell(0.0, 0.0, 2.0, 1.0, 0.0), &ell(2.5, 0.0, 1.0, 1.0, 0.0));
+        assert!((c.overlap - 0.5).abs() < 8.0 * Real::EPSILON);
+        assert!((c.normal - Vector::new(1.0, 0.0)).norm() < 4.0 * Real::EPSILON);
+        assert!((c.point - Vector::new(5.0 / 3.0, 0.0)).norm() < 8.0 * Real::EPSILON);
+        // q a tall 0.5 x 2 ellipse beside p's tip, at (2.3, 0): by symmetry about the x
+        // axis the normal is +x again, mu = 2.3 / (2 + 0.5).
+        let c = contact(&ell(0.0, 0.0, 2.0, 1.0, 0.0), &ell(2.3, 0.0, 0.5, 2.0, 0.0));
+        assert!((c.overlap - 0.2).abs() < 8.0 * Real::EPSILON);
+        assert!((c.normal - Vector::new(1.0, 0.0)).norm() < 4.0 * Real::EPSILON);
+        assert!((c.point - Vector::new(2.0 * 2.3 / 2.5, 0.0)).norm() < 8.0 * Real::EPSILON);
+    }
+
+    #[test]
+    fn matches_a_brute_force_maximum_and_its_own_definitions() {
+        let pairs = [
+            (ell(0.3, -0.2, 1.5, 0.4, 0.4), ell(1.2, 0.9, 0.9, 0.3, 2.1)),
+            (ell(0.0, 0.0, 1.0, 0.1, 0.0), ell(0.6, 0.15, 1.0, 0.1, 1.2)),
+            (
+                ell(5.0, 5.0, 0.2, 0.1, 1.0),
+                ell(6.958, 4.394, 2.0, 0.5, -0.3),
+            ),
+        ];
+        for (p, q) in pairs {
+            let c = contact(&p, &q);
+            let r = q.center - p.center;
+            let (hp, hq) = (p.support(c.normal), q.support(c.normal));
+            let mu = c.normal.dot(&r) / (hp + hq);
+            assert!(
+                (mu - brute_mu(&p, &q)).abs() < 1e-12,
+                "{mu} {}",
+                brute_mu(&p, &q)
+            );
+            assert!((c.overlap - (1.0 - mu) * (hp + hq)).abs() < 1e-14);
+            // The point lies on both ellipses scaled by mu, where their gradients are
+            // opposite and along the normal.
+            let scaled = |e: &Ellipse| {
+                let x = c.point - e.center;
+                let (s, t) = (x.dot(&e.axis) / e.a, x.dot(&perp(e.axis)) / e.b);
+                s * s + t * t
+            };
+            assert!((scaled(&p) - mu * mu).abs() < 1e-13);
+            assert!((scaled(&q) - mu * mu).abs() < 1e-13);
+            let grad = |e: &Ellipse| {
+                let x = c.point - e.center;
+                let (e1, e2) = (e.axis, perp(e.axis));
+                let g = e1 * (x.dot(&e1) / (e.a * e.a)) + e2 * (x.dot(&e2) / (e.b * e.b));
+                g / g.norm()
+            };
+            assert!((grad(&p) - c.normal).norm() < 1e-12);
+            assert!((grad(&q) + c.normal).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn warm_start_and_swap_agree_with_the_cold_solve() {
+        let (p, q) = (ell(0.3, -0.2, 1.5, 0.4, 0.4), ell(1.2, 0.9, 0.9, 0.3, 2.1));
+        let cold = contact(&p, &q);
+        let q2 = ell(1.19, 0.9, 0.9, 0.3, 2.101);
+        let cold2 = contact(&p, &q2);
+        let warm2 = perram_wertheim(&p, &q2, Some(cold.normal))
+            .contact()
+            .unwrap();
+        assert!((warm2.overlap - cold2.overlap).abs() < 1e-15);
+        assert!((warm2.normal - cold2.normal).norm() < 1e-15);
+        assert!((warm2.point - cold2.point).norm() < 1e-15);
+        let back = contact(&q, &p);
+        assert!((back.overlap - cold.overlap).abs() < 1e-15);
+        assert!((back.normal + cold.normal).norm() < 1e-15);
+        assert!((back.point - cold.point).norm() < 1e-15);
+    }
+
+    #[test]
+    fn rejections_and_containment() {
+        let p = ell(0.0, 0.0, 2.0, 0.5, 0.0);
+        let separated = |q: Ellipse| perram_wertheim(&p, &q, None) == Proximity::Separated;
+        assert!(separated(ell(5.0, 0.0, 1.0, 1.0, 0.0)));
+        assert!(separated(ell(0.0, 1.6, 2.0, 0.5, 0.0)));
+        // A near miss that passes both cheap tests.
+        assert!(separated(ell(2.5, 1.2, 2.0, 0.5, 0.3)));
+        let small = ell(0.5, 0.1, 0.3, 0.2, 1.0);
+        assert_eq!(perram_wertheim(&p, &small, None), Proximity::Contained);
+        assert_eq!(perram_wertheim(&small, &p, None), Proximity::Contained);
+        // Crossed through a common center: a contact, with the fixed normal.
+        let c = contact(&p, &ell(0.0, 0.0, 2.0, 0.5, 1.5));
+        assert_eq!(c.normal, Vector::new(1.0, 0.0));
+        assert!(c.overlap > 0.0);
+    }
+}
