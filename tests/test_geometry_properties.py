@@ -1,12 +1,16 @@
 """Properties of the contact geometry (hypothesis): symmetry, rigid-motion and scaling
 invariance, the disk limit, monotone overlap, continuity, bounding circles, and
-agreement with the mpmath reference.
+agreement with the mpmath reference. Those that hold for any method run for both the
+chord method and Perram–Wertheim (PW; its own reference and disk limit are in
+test_perram_wertheim.py).
 
 Tolerances follow the error model of DESIGN.md section 2: each result is within
 32 eps S (overlap) and 64 eps (1 + sqrt(S/overlap)) (normal; times S for the point)
 of the exact answer, so two results of the same exact problem differ by at most twice
 that. Where a transformation rounds the inputs, the rounding (a geometric
-perturbation ``e_in``) is added, amplified the same way.
+perturbation ``e_in``) is added, amplified the same way. PW's normal is a smooth
+function of the pair, so its error is not amplified near tangency (no
+``sqrt(S/overlap)``).
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ import doctest
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -23,6 +28,7 @@ from deem.geometry import CONTAINED, SEPARATED, TOUCHING, contact_batch
 from geometry_mp import TARGETS, Shape, errors, reference
 
 EPS = 2.0**-52
+METHODS = pytest.mark.parametrize("method", ["chord", "perram-wertheim"])
 
 # Orientations: 0 or at least 1e-6 rad in magnitude; tinier ones (down to 1e-308) only
 # probe float underflow (a subnormal normal component breaks exact scaling by 2^k).
@@ -52,18 +58,18 @@ def _support(row, u):
     return math.hypot(row[2] * (u[0] * c + u[1] * s), row[3] * (-u[0] * s + u[1] * c))
 
 
-def _batch(p, q):
-    b = contact_batch("ellipse", np.atleast_2d(p), "ellipse", np.atleast_2d(q))
-    return b
+def _batch(p, q, method="chord"):
+    return contact_batch("ellipse", np.atleast_2d(p), "ellipse", np.atleast_2d(q), method=method)
 
 
 def _scale(p, q):
     return max(p[2], p[3], q[2], q[3]), min(p[2], p[3], q[2], q[3])
 
 
-def _same(a, b, i, j, big, small, e_in=0.0, cabs=0.0, flip=False):
-    """Result i of batch a and j of batch b describe the same exact contact (normal
-    negated if ``flip``), within the error model plus input perturbation ``e_in``."""
+def _same(a, b, i, j, big, small, e_in=0.0, cabs=0.0, flip=False, method="chord"):
+    """Result i of batch a and j of batch b (both by ``method``) describe the same
+    exact contact (normal negated if ``flip``), within the error model plus input
+    perturbation ``e_in``."""
     sa, sb = int(a.status[i]), int(b.status[j])
     if sa != sb:
         # Only a pair within ~1e-9 L of tangency may be classified either way: an
@@ -73,6 +79,11 @@ def _same(a, b, i, j, big, small, e_in=0.0, cabs=0.0, flip=False):
         k = i if sa == TOUCHING else j
         if {sa, sb} == {SEPARATED, TOUCHING}:
             assert touching.overlap[k] <= 1e-9 * small + 4 * e_in, touching.overlap[k]
+        elif method == "perram-wertheim":
+            # PW asks the chord method whether one shape is inside the other only when
+            # their projections on the normal nest: an overlap of at least 2 L.
+            assert {sa, sb} == {CONTAINED, TOUCHING}, (sa, sb)
+            assert touching.overlap[k] >= 2 * small * (1 - 1e-12), touching.overlap[k]
         else:
             assert {sa, sb} == {CONTAINED, TOUCHING}, (sa, sb)
             chord = np.linalg.norm(touching.chord[k][1] - touching.chord[k][0])
@@ -80,21 +91,24 @@ def _same(a, b, i, j, big, small, e_in=0.0, cabs=0.0, flip=False):
         return
     if sa != TOUCHING:
         return
-    if 4 in (a.crossings[i], b.crossings[j]):
+    if method == "perram-wertheim":
+        amp = 1.0
+    elif 4 in (a.crossings[i], b.crossings[j]):
         # The four-crossing fallback keeps two of four points; where two choices tie
         # (symmetric crossed pairs) rounding may pick either, so it is continuous only
         # at the 2 <-> 4 transitions (where the count itself may differ by rounding).
         # Such pairs are far beyond any sane overlap.
         return
-    assert a.crossings[i] == b.crossings[j] == 2
-    # The chord normal's conditioning is set by the chord length: for an external
-    # contact chord^2 ~ 8 R overlap (R <= S); a nearly contained pair has a large
-    # overlap but a tiny chord, and is as ill-conditioned as a near tangency.
-    chord2 = min(np.sum((x.chord[k][1] - x.chord[k][0]) ** 2) for x, k in ((a, i), (b, j)))
-    d = min(a.overlap[i], b.overlap[j], chord2 / (8 * big))
-    if d < 1e-9 * small:
-        return  # within 1e-9 L of tangency: no accuracy is promised there
-    amp = 1.0 + math.sqrt(big / d)
+    else:
+        assert a.crossings[i] == b.crossings[j] == 2
+        # The chord normal's conditioning is set by the chord length: for an external
+        # contact chord^2 ~ 8 R overlap (R <= S); a nearly contained pair has a large
+        # overlap but a tiny chord, and is as ill-conditioned as a near tangency.
+        chord2 = min(np.sum((x.chord[k][1] - x.chord[k][0]) ** 2) for x, k in ((a, i), (b, j)))
+        d = min(a.overlap[i], b.overlap[j], chord2 / (8 * big))
+        if d < 1e-9 * small:
+            return  # within 1e-9 L of tangency: no accuracy is promised there
+        amp = 1.0 + math.sqrt(big / d)
     assert abs(a.overlap[i] - b.overlap[j]) <= 2 * TARGETS.overlap * EPS * big + 4 * e_in
     sign = -1.0 if flip else 1.0
     dn = np.linalg.norm(a.normal[i] - sign * b.normal[j])
@@ -103,12 +117,14 @@ def _same(a, b, i, j, big, small, e_in=0.0, cabs=0.0, flip=False):
     assert dp <= (2 * TARGETS.point * EPS * big + 8 * e_in) * amp + 4 * EPS * cabs, dp
 
 
+@METHODS
 @settings(max_examples=200, deadline=None)
 @given(ellipse_pairs())
-def test_swapping_flips_normal_keeps_overlap_and_point(pair):
+def test_swapping_flips_normal_keeps_overlap_and_point(method, pair):
     p, q = pair
     big, small = _scale(p, q)
-    _same(_batch(p, q), _batch(q, p), 0, 0, big, small, flip=True)
+    a, b = _batch(p, q, method), _batch(q, p, method)
+    _same(a, b, 0, 0, big, small, flip=True, method=method)
 
 
 def _moved(row, rot, shift):
@@ -119,13 +135,14 @@ def _moved(row, rot, shift):
     )
 
 
+@METHODS
 @settings(max_examples=200, deadline=None)
 @given(ellipse_pairs(), angles, st.tuples(st.floats(-100, 100), st.floats(-100, 100)))
-def test_rigid_motion_moves_the_contact_with_it(pair, rot, shift):
+def test_rigid_motion_moves_the_contact_with_it(method, pair, rot, shift):
     p, q = pair
     big, small = _scale(p, q)
-    a = _batch(p, q)
-    b = _batch(_moved(p, rot, shift), _moved(q, rot, shift))
+    a = _batch(p, q, method)
+    b = _batch(_moved(p, rot, shift), _moved(q, rot, shift), method)
     # Rotating the normal and point of a by rot and shifting the point compares them
     # with b; the moved inputs were rounded: centers by ~eps (|shift| + |c|), angles by
     # ~eps |angle| (a surface displacement of S times that).
@@ -136,12 +153,13 @@ def test_rigid_motion_moves_the_contact_with_it(pair, rot, shift):
         a.point[0] = r @ a.point[0] + shift
     cabs = 2 * big + math.hypot(*shift)
     e_in = EPS * (2 * cabs + big * (abs(rot) + 2 * math.pi))
-    _same(a, b, 0, 0, big, small, e_in=e_in, cabs=cabs)
+    _same(a, b, 0, 0, big, small, e_in=e_in, cabs=cabs, method=method)
 
 
+@METHODS
 @settings(max_examples=200, deadline=None)
 @given(ellipse_pairs(), st.integers(-20, 10), st.tuples(st.floats(-3, 3), st.floats(-3, 3)))
-def test_scaling_by_a_power_of_two_is_exact(pair, k, shift):
+def test_scaling_by_a_power_of_two_is_exact(method, pair, k, shift):
     """Every operation of the method is homogeneous in lengths, so scaling all lengths
     by 2^k (exact in binary) must scale overlap and point exactly and keep the normal."""
     p, q = pair
@@ -151,30 +169,33 @@ def test_scaling_by_a_power_of_two_is_exact(pair, k, shift):
     sp, sq = p.copy(), q.copy()
     sp[:4] *= f
     sq[:4] *= f
-    a, b = _batch(p, q), _batch(sp, sq)
+    a, b = _batch(p, q, method), _batch(sp, sq, method)
     assert a.status[0] == b.status[0]
     if a.status[0] == TOUCHING:
         assert b.overlap[0] == a.overlap[0] * f
         assert (b.normal[0] == a.normal[0]).all()
         assert (b.point[0] == a.point[0] * f).all()
-        assert (b.chord[0] == a.chord[0] * f).all()
+        if method == "chord":
+            assert (b.chord[0] == a.chord[0] * f).all()
 
 
+@METHODS
 @settings(max_examples=100, deadline=None)
 @given(ellipse_pairs(), st.floats(1e-3, 1e3))
-def test_uniform_scaling(pair, f):
+def test_uniform_scaling(method, pair, f):
     p, q = pair
     big, small = _scale(p, q)
-    a = _batch(p, q)
+    a = _batch(p, q, method)
     sp, sq = p.copy(), q.copy()
     sp[:4] *= f
     sq[:4] *= f
-    b = _batch(sp, sq)
+    b = _batch(sp, sq, method)
     if a.status[0] == TOUCHING:
         a.overlap[0] *= f
         a.point[0] *= f
     # Scaled inputs are rounded: a relative perturbation eps of every length.
-    _same(a, b, 0, 0, big * f, small * f, e_in=4 * EPS * big * f, cabs=2 * big * f)
+    e_in = 4 * EPS * big * f
+    _same(a, b, 0, 0, big * f, small * f, e_in=e_in, cabs=2 * big * f, method=method)
 
 
 @settings(max_examples=150, deadline=None)
@@ -209,34 +230,36 @@ def test_disk_limit(r1, r2, phi, t1, t2, frac, ecc):
     assert np.linalg.norm(near.normal[0] - disks.normal[0]) <= 8 * ecc * (1 + big / overlap)
 
 
+@METHODS
 @settings(max_examples=60, deadline=None)
 @given(ellipse_pairs(factor=st.just(1.0)))
-def test_overlap_grows_as_centers_approach(pair):
+def test_overlap_grows_as_centers_approach(method, pair):
     """q moves towards p along the center line from the support-sum distance (not
     touching) to 0.75 of it: the overlap never decreases (beyond rounding) while the
-    crossings stay two and the overlap below 0.3 L, and a touching pair never
-    separates again."""
+    crossings stay two (chord method) and the overlap below 0.3 L, and a touching pair
+    never separates again."""
     p, q = pair
     big, small = _scale(p, q)
     steps = np.linspace(1.0, 0.75, 200)
     qs = np.repeat(q[None, :], len(steps), axis=0)
     qs[:, :2] = q[:2] * steps[:, None]
-    b = contact_batch("ellipse", p[None, :], "ellipse", qs)
+    b = contact_batch("ellipse", p[None, :], "ellipse", qs, method=method)
     prev, touched = 0.0, False
     for k in range(len(steps)):
         if b.status[k] != TOUCHING:
             assert not touched or b.status[k] != SEPARATED, f"separated again at step {k}"
             break
-        if b.crossings[k] != 2 or b.overlap[k] > 0.3 * small:
+        if (method == "chord" and b.crossings[k] != 2) or b.overlap[k] > 0.3 * small:
             break
         if touched:
             assert b.overlap[k] >= prev - 2 * TARGETS.overlap * EPS * big, k
         prev, touched = b.overlap[k], True
 
 
+@METHODS
 @settings(max_examples=150, deadline=None)
 @given(ellipse_pairs(factor=st.floats(0.8, 0.99)), angles, st.floats(-1.0, 1.0))
-def test_small_moves_give_small_changes(pair, phi, spin):
+def test_small_moves_give_small_changes(method, pair, phi, spin):
     """Continuity: moving q by 1e-9 S and turning it by 1e-9 rad changes overlap,
     normal and point by ~1e-9 (times sqrt(S/overlap) for normal and point); a jump
     would be of the order of the overlap or of 1."""
@@ -246,31 +269,33 @@ def test_small_moves_give_small_changes(pair, phi, spin):
     q2 = q.copy()
     q2[:2] += h * big * np.array([math.cos(phi), math.sin(phi)])
     q2[4] += h * spin
-    a, b = _batch(p, q), _batch(p, q2)
-    if a.status[0] != TOUCHING or a.overlap[0] < 1e-3 * small or a.crossings[0] != 2:
+    a, b = _batch(p, q, method), _batch(p, q2, method)
+    if a.status[0] != TOUCHING or a.overlap[0] < 1e-3 * small or a.crossings[0] == 4:
         return
-    assert b.status[0] == TOUCHING and b.crossings[0] == 2
-    amp = 1 + math.sqrt(big / a.overlap[0])
+    assert b.status[0] == TOUCHING and b.crossings[0] == a.crossings[0]
+    amp = 1 + math.sqrt(big / a.overlap[0]) if method == "chord" else 1.0
     assert abs(a.overlap[0] - b.overlap[0]) <= 1e3 * h * big
     assert np.linalg.norm(a.normal[0] - b.normal[0]) <= 1e3 * h * amp
     assert np.linalg.norm(a.point[0] - b.point[0]) <= 1e3 * h * big * amp
 
 
+@METHODS
 @settings(max_examples=150, deadline=None)
 @given(ellipse_pairs(factor=st.floats(0.3, 3.0)), st.floats(1.0, 3.0))
-def test_no_contact_beyond_bounding_circles(pair, stretch):
+def test_no_contact_beyond_bounding_circles(method, pair, stretch):
     p, q = pair
     radii = max(p[2], p[3]) + max(q[2], q[3])
-    b = _batch(p, q)
+    b = _batch(p, q, method)
     if b.status[0] == TOUCHING:
-        # The contact point and chord lie in both bounding circles.
-        for x in [b.point[0], *b.chord[0]]:
+        # The contact point and chord (chord method) lie in both bounding circles.
+        chord = [*b.chord[0]] if method == "chord" else []
+        for x in [b.point[0], *chord]:
             assert np.linalg.norm(x - p[:2]) <= max(p[2], p[3]) * (1 + 1e-12)
             assert np.linalg.norm(x - q[:2]) <= max(q[2], q[3]) * (1 + 1e-12)
     d = q[:2] - p[:2]
     far = q.copy()
     far[:2] = p[:2] + d / max(np.linalg.norm(d), 1e-300) * radii * stretch * (1 + 1e-12)
-    assert _batch(p, far).status[0] == SEPARATED
+    assert _batch(p, far, method).status[0] == SEPARATED
 
 
 @settings(max_examples=25, deadline=None)

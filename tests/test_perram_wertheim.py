@@ -135,14 +135,24 @@ def test_regimes_agree_with_the_reference(p, q, phi, factor):
 
 
 @settings(max_examples=100, deadline=None)
-@given(st.floats(0.5, 2.0), st.floats(0.5, 2.0), angles, angles, angles, st.floats(1e-3, 0.5))
-def test_disk_limit(r1, r2, phi, t1, t2, frac):
+@given(
+    st.floats(0.5, 2.0),
+    st.floats(0.5, 2.0),
+    angles,
+    angles,
+    angles,
+    st.floats(1e-3, 0.5),
+    st.floats(1e-7, 1e-4),
+)
+def test_disk_limit(r1, r2, phi, t1, t2, frac, ecc):
     """Circles by PW: overlap and normal are the disk closed form's; the point is where
     the circles scaled by mu = d / (r1 + r2) touch, r1 / (r1 + r2) of the way from p to
     q. The closed form's point (on the radical line) lies
     ``|r1 - r2| overlap (s + d) / (2 s d)`` from it (``s = r1 + r2``, ``d`` the center
     distance; about ``|r1 - r2| / s`` times the overlap). Disk-ellipse pairs go
-    through PW the same way."""
+    through PW the same way. Aspect 1 + ecc moves each boundary by at most ecc r: the
+    overlap by at most 2 ecc max(r), the PW normal by O(ecc) at any overlap (the
+    chord normal by ~ecc r / overlap)."""
     u = np.array([math.cos(phi), math.sin(phi)])
     overlap = frac * min(r1, r2)
     d = r1 + r2 - overlap
@@ -159,6 +169,16 @@ def test_disk_limit(r1, r2, phi, t1, t2, frac):
         s = r1 + r2
         radical = np.linalg.norm(disks.point[0] - pw.point[0])
         assert abs(radical - abs(r1 - r2) * overlap * (s + d) / (2 * s * d)) <= 1e-13
+    near = contact_batch(
+        "ellipse",
+        [[0.0, 0.0, r1 * (1 + ecc), r1, t1]],
+        "ellipse",
+        [[*c2, r2 * (1 + ecc), r2, t2]],
+        method=PW,
+    )
+    assert near.status[0] == TOUCHING
+    assert abs(near.overlap[0] - disks.overlap[0]) <= 2 * ecc * big + 1e-14
+    assert np.linalg.norm(near.normal[0] - disks.normal[0]) <= 2 * ecc
 
 
 def test_contact_takes_the_method_and_refuses_a_bad_one():

@@ -7,7 +7,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use deem::contact::{
-    disk_disk, disk_wall, ellipse_ellipse, ellipse_wall, EllipseContact, Proximity,
+    disk_disk, disk_wall, ellipse_ellipse, ellipse_wall, perram_wertheim, EllipseContact, Proximity,
 };
 use deem::math::{unit, Real, Vector};
 use deem::shape::{Disk, Ellipse, Wall};
@@ -162,5 +162,59 @@ fn closed_forms(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, ellipses, closed_forms);
+/// The same pair sets as [`ellipses`] (same seeds), by the Perram–Wertheim method.
+fn perram_wertheim_pairs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("perram_wertheim");
+    g.throughput(Throughput::Elements(N as u64));
+    let touching = |r: &Proximity<EllipseContact>| matches!(r, Proximity::Touching(_));
+    let overlapping = ellipse_pairs(0.99, 1, touching);
+    let normals: Vec<Vector> = overlapping
+        .iter()
+        .map(|(p, q)| match perram_wertheim(p, q, None) {
+            Proximity::Touching(c) => c.normal,
+            other => panic!("bench pair not overlapping: {other:?}"),
+        })
+        .collect();
+    // One time step later, as for the chord method, warm-started from the normals.
+    let moved: Vec<(Ellipse, Ellipse)> = overlapping
+        .iter()
+        .map(|(p, q)| {
+            let axis = unit(q.axis.y.atan2(q.axis.x) + 1e-4);
+            (
+                *p,
+                Ellipse::new_unchecked(q.center + Vector::new(1e-6, -1e-6), q.a, q.b, axis),
+            )
+        })
+        .collect();
+    let near_miss = ellipse_pairs(1.05, 2, |_| true);
+    let far: Vec<(Ellipse, Ellipse)> = ellipse_pairs(1.0, 3, |_| true)
+        .into_iter()
+        .map(|(p, q)| {
+            let c = q.center + (q.center - p.center) * 3.0;
+            (p, Ellipse::new_unchecked(c, q.a, q.b, q.axis))
+        })
+        .collect();
+    let cold = |name: &str, pairs: &[(Ellipse, Ellipse)], g: &mut criterion::BenchmarkGroup<_>| {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                for (p, q) in black_box(pairs) {
+                    black_box(perram_wertheim(p, q, None));
+                }
+            })
+        });
+    };
+    cold("overlapping_cold", &overlapping, &mut g);
+    g.bench_function("overlapping_warm", |b| {
+        b.iter(|| {
+            for ((p, q), n) in black_box(&moved).iter().zip(&normals) {
+                black_box(perram_wertheim(p, q, Some(*n)));
+            }
+        })
+    });
+    cold("near_miss", &near_miss, &mut g);
+    cold("far_apart", &far, &mut g);
+    g.finish();
+}
+
+criterion_group!(benches, ellipses, perram_wertheim_pairs, closed_forms);
 criterion_main!(benches);

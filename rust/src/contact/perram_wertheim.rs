@@ -29,7 +29,7 @@ use super::{Contact, Proximity};
 use crate::math::{perp, Real, Vector};
 use crate::shape::Ellipse;
 
-/// Newton steps at most; from a cold guess 3-6 are typical, warm 1-2.
+/// Newton steps at most; from a cold guess 4-6 are typical, warm 1-2.
 const MAX_STEPS: usize = 60;
 
 /// `A^-1 x` for ellipse `e` (`A` its shape matrix): `a^2 (x.e1) e1 + b^2 (x.e2) e2`.
@@ -72,7 +72,6 @@ fn stationarity(qp: &[Real; 3], qq: &[Real; 3], rho: Real) -> (Real, Real) {
 /// bisection (geometric while the bracket is unbounded above).
 fn solve(qp: &[Real; 3], qq: &[Real; 3], mut rho: Real) -> Real {
     let (mut lo, mut hi) = (0.0, Real::INFINITY);
-    let mut close = false;
     for _ in 0..MAX_STEPS {
         let (r, dr) = stationarity(qp, qq, rho);
         if r > 0.0 {
@@ -90,14 +89,13 @@ fn solve(qp: &[Real; 3], qq: &[Real; 3], mut rho: Real) -> Real {
         } else {
             2.0 * rho
         };
-        // Quadratic convergence: once a step is below 1e-8 the next one leaves an
-        // error at rounding, so take it and stop.
-        let step = (next - rho).abs();
+        // Quadratic convergence: a Newton step below 1e-8 leaves an error of order
+        // its square, at rounding.
+        let converged = next == newton && (next - rho).abs() <= 1e-8 * rho;
         rho = next;
-        if close || step <= Real::EPSILON * rho {
+        if converged {
             break;
         }
-        close = step <= 1e-8 * rho;
     }
     rho
 }
