@@ -198,6 +198,7 @@ def test_uniform_scaling(method, pair, f):
     _same(a, b, 0, 0, big * f, small * f, e_in=e_in, cabs=2 * big * f, method=method)
 
 
+@METHODS
 @settings(max_examples=150, deadline=None)
 @given(
     st.floats(0.5, 2.0),
@@ -208,26 +209,42 @@ def test_uniform_scaling(method, pair, f):
     st.floats(1e-3, 0.5),
     st.floats(1e-7, 1e-4),
 )
-def test_disk_limit(r1, r2, phi, t1, t2, frac, ecc):
+def test_disk_limit(method, r1, r2, phi, t1, t2, frac, ecc):
     """Ellipses of aspect 1 + ecc against the disk closed form: an exact circle
     (aspect 1) agrees within the error model; aspect 1 + ecc moves each boundary by at
     most ecc r, so the overlap by at most 2 ecc max(r), and (see the module doc of
-    the Rust kernel) the chord normal by ~ecc r / overlap, with a factor 8 margin."""
+    the Rust kernel) the chord normal by ~ecc r / overlap, with a factor 8 margin, the
+    PW normal by O(ecc) at any overlap.
+
+    PW's point is where the circles scaled by mu = d / (r1 + r2) touch, r1 / (r1 + r2)
+    of the way from p to q; the closed form's (on the radical line) lies
+    ``|r1 - r2| overlap (s + d) / (2 s d)`` from it (``s = r1 + r2``, ``d`` the center
+    distance; about ``|r1 - r2| / s`` of the overlap). A disk against an ellipse goes
+    through the method as the circle a = b = r."""
     u = np.array([math.cos(phi), math.sin(phi)])
     overlap = frac * min(r1, r2)
-    c2 = (r1 + r2 - overlap) * u
+    d = r1 + r2 - overlap
+    c2 = d * u
     disks = contact_batch("disk", [[0.0, 0.0, r1]], "disk", [[*c2, r2]])
     assert disks.status[0] == TOUCHING
-    big = max(r1, r2)
-    amp = 1 + math.sqrt(big / overlap)
-    circles = _batch([0.0, 0.0, r1, r1, t1], [*c2, r2, r2, t2])
-    assert abs(circles.overlap[0] - disks.overlap[0]) <= 2 * TARGETS.overlap * EPS * big
-    assert np.linalg.norm(circles.normal[0] - disks.normal[0]) <= 2 * TARGETS.normal * EPS * amp
-    assert np.linalg.norm(circles.point[0] - disks.point[0]) <= 2 * TARGETS.point * EPS * big * amp
-    near = _batch([0.0, 0.0, r1 * (1 + ecc), r1, t1], [*c2, r2 * (1 + ecc), r2, t2])
+    big, s = max(r1, r2), r1 + r2
+    pw = method == "perram-wertheim"
+    amp = 1.0 if pw else 1 + math.sqrt(big / overlap)
+    point = c2 * (r1 / s) if pw else disks.point[0]
+    for kind, row in (("ellipse", [0.0, 0.0, r1, r1, t1]), ("disk", [0.0, 0.0, r1])):
+        circles = contact_batch(kind, [row], "ellipse", [[*c2, r2, r2, t2]], method=method)
+        assert abs(circles.overlap[0] - disks.overlap[0]) <= 2 * TARGETS.overlap * EPS * big
+        dn = np.linalg.norm(circles.normal[0] - disks.normal[0])
+        assert dn <= 2 * TARGETS.normal * EPS * amp
+        assert np.linalg.norm(circles.point[0] - point) <= 2 * TARGETS.point * EPS * big * amp
+    if pw:
+        radical = np.linalg.norm(disks.point[0] - point)
+        assert abs(radical - abs(r1 - r2) * overlap * (s + d) / (2 * s * d)) <= 1e-13
+    near = _batch([0.0, 0.0, r1 * (1 + ecc), r1, t1], [*c2, r2 * (1 + ecc), r2, t2], method)
     assert near.status[0] == TOUCHING
     assert abs(near.overlap[0] - disks.overlap[0]) <= 2 * ecc * big + 1e-14
-    assert np.linalg.norm(near.normal[0] - disks.normal[0]) <= 8 * ecc * (1 + big / overlap)
+    bound = 2 * ecc if pw else 8 * ecc * (1 + big / overlap)
+    assert np.linalg.norm(near.normal[0] - disks.normal[0]) <= bound
 
 
 @METHODS

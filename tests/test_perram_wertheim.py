@@ -1,8 +1,9 @@
 """The Perram–Wertheim contact method (docs/geometry.md): its definitions against an
-independent 50-digit reference, its disk limit, how a scene selects it, and runs with it.
+independent 50-digit reference, how a scene selects it, and runs with it.
 
-The generic geometric properties (symmetry, rigid motion, scaling, monotone overlap,
-continuity, bounding circles) are in test_geometry_properties.py, for both methods.
+The generic geometric properties (symmetry, rigid motion, scaling, the disk limit,
+monotone overlap, continuity, bounding circles) are in test_geometry_properties.py, for
+both methods.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from hypothesis import strategies as st
 import deem
 from deem.geometry import CONTAINED, SEPARATED, TOUCHING, contact, contact_batch
 from geometry_mp import Shape, _support, reference
-from test_geometry_properties import angles, ellipse_pairs
+from test_geometry_properties import ellipse_pairs
 
 PW = "perram-wertheim"
 EPS = 2.0**-52
@@ -132,53 +133,6 @@ def test_regimes_agree_with_the_reference(p, q, phi, factor):
     e = _errors(np.array(p), q)
     assert e is not None
     assert e[0] <= OVERLAP and e[1] <= NORMAL and e[2] <= POINT, e
-
-
-@settings(max_examples=100, deadline=None)
-@given(
-    st.floats(0.5, 2.0),
-    st.floats(0.5, 2.0),
-    angles,
-    angles,
-    angles,
-    st.floats(1e-3, 0.5),
-    st.floats(1e-7, 1e-4),
-)
-def test_disk_limit(r1, r2, phi, t1, t2, frac, ecc):
-    """Circles by PW: overlap and normal are the disk closed form's; the point is where
-    the circles scaled by mu = d / (r1 + r2) touch, r1 / (r1 + r2) of the way from p to
-    q. The closed form's point (on the radical line) lies
-    ``|r1 - r2| overlap (s + d) / (2 s d)`` from it (``s = r1 + r2``, ``d`` the center
-    distance; about ``|r1 - r2| / s`` times the overlap). Disk-ellipse pairs go
-    through PW the same way. Aspect 1 + ecc moves each boundary by at most ecc r: the
-    overlap by at most 2 ecc max(r), the PW normal by O(ecc) at any overlap (the
-    chord normal by ~ecc r / overlap)."""
-    u = np.array([math.cos(phi), math.sin(phi)])
-    overlap = frac * min(r1, r2)
-    d = r1 + r2 - overlap
-    c2 = d * u
-    disks = contact_batch("disk", [[0.0, 0.0, r1]], "disk", [[*c2, r2]])
-    big = max(r1, r2)
-    for kind, row in (("ellipse", [0.0, 0.0, r1, r1, t1]), ("disk", [0.0, 0.0, r1])):
-        pw = contact_batch(kind, [row], "ellipse", [[*c2, r2, r2, t2]], method=PW)
-        assert pw.status[0] == TOUCHING
-        assert abs(pw.overlap[0] - disks.overlap[0]) <= 2 * OVERLAP * EPS * big
-        assert np.linalg.norm(pw.normal[0] - disks.normal[0]) <= 2 * NORMAL * EPS
-        want = c2 * (r1 / (r1 + r2))
-        assert np.linalg.norm(pw.point[0] - want) <= 2 * POINT * EPS * big
-        s = r1 + r2
-        radical = np.linalg.norm(disks.point[0] - pw.point[0])
-        assert abs(radical - abs(r1 - r2) * overlap * (s + d) / (2 * s * d)) <= 1e-13
-    near = contact_batch(
-        "ellipse",
-        [[0.0, 0.0, r1 * (1 + ecc), r1, t1]],
-        "ellipse",
-        [[*c2, r2 * (1 + ecc), r2, t2]],
-        method=PW,
-    )
-    assert near.status[0] == TOUCHING
-    assert abs(near.overlap[0] - disks.overlap[0]) <= 2 * ecc * big + 1e-14
-    assert np.linalg.norm(near.normal[0] - disks.normal[0]) <= 2 * ecc
 
 
 def test_contact_takes_the_method_and_refuses_a_bad_one():
