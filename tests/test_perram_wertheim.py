@@ -202,3 +202,50 @@ def test_scene_method_reaches_the_kernel_and_survives_state_and_files(tmp_path):
     a.run(0.006, 0.001, progress=False)
     b.run(0.006, 0.001, progress=False)
     np.testing.assert_array_equal(a.state().to_flat()["position"], b.state().to_flat()["position"])
+
+
+def test_a_wall_scene_runs_the_same_under_both_methods():
+    """The paper's single ellipse on a wall has only an ellipse-wall contact (a closed
+    form): the records are identical."""
+    runs = []
+    for method in ("chord", PW):
+        scene = deem.builders.ellipse_on_slope(excitation=deem.GrowingSine(1.97, 4.0, (1.0, 0.0)))
+        sim = deem.Simulation(scene.replace(contact_method=method))
+        runs.append(sim.run(0.2, 1e-3, progress=False).steps)
+    assert runs[0].equals(runs[1])
+
+
+def test_a_grain_in_a_groove_rests_under_pw():
+    """A 3:2 grain settled by PW in the groove between two bonded 3:2 ellipses on a 3:10
+    slope stays at rest (no creep over 0.5 s); its rest state differs from the chord
+    method's (a different normal), by less than the static overlap."""
+    theta = math.atan(0.3)
+    t, n = (
+        np.array([math.cos(theta), math.sin(theta)]),
+        np.array([-math.sin(theta), math.cos(theta)]),
+    )
+    material = deem.builders.preset_material()
+    base = [
+        deem.Ellipse(*(k * 0.03 * t), a=0.015, b=0.01, angle=theta, bonded=True) for k in (0, 1)
+    ]
+    grain = deem.Ellipse(*(0.015 * t + 0.021 * n), a=0.015, b=0.01, angle=theta)
+    rests = {}
+    for method in ("chord", PW):
+        scene = deem.Scene(
+            particles=[*base, grain],
+            material=deem.builders.deposition_material(material, 0.02),
+            dt=5e-5,
+            contact_method=method,
+        )
+        scene = deem.builders.settle(scene)
+        start = deem.builders.settle(scene.replace(material=material))
+        sim = deem.Simulation(start)
+        sim.run(0.5, 0.01, progress=False)
+        end = sim.state()
+        creep = math.hypot(
+            end.particles[2].x - start.particles[2].x, end.particles[2].y - start.particles[2].y
+        )
+        assert creep < 1e-8, (method, creep)
+        rests[method] = np.array([start.particles[2].x, start.particles[2].y])
+    moved = np.linalg.norm(rests["chord"] - rests[PW])
+    assert 0.0 < moved < 1e-5, moved
