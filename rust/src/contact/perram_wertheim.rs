@@ -68,8 +68,9 @@ fn stationarity(qp: &[Real; 3], qq: &[Real; 3], rho: Real) -> (Real, Real) {
 }
 
 /// The root `rho* > 0` of `R` by Newton's method from `rho`, safeguarded by a bracket
-/// (`R > 0` below the root, `< 0` above it): a step leaving the bracket is replaced by
-/// bisection (geometric while the bracket is unbounded above).
+/// (`R > 0` below the root, `< 0` above it; `R` may rise before it falls, so a step
+/// the wrong way leaves the bracket too): a step leaving the bracket is replaced by
+/// bisection, or by doubling `rho` while the bracket is unbounded above.
 fn solve(qp: &[Real; 3], qq: &[Real; 3], mut rho: Real) -> Real {
     let (mut lo, mut hi) = (0.0, Real::INFINITY);
     for _ in 0..MAX_STEPS {
@@ -119,7 +120,8 @@ fn solve(qp: &[Real; 3], qq: &[Real; 3], mut rho: Real) -> Real {
 /// Cheap rejections first: bounding circles, then the support functions along the
 /// center line (`mu >= |r| / (h_p(r^) + h_q(r^))`), which also give the cold guess
 /// `rho = h_p(r^) / h_q(r^)`, exact for disks. `warm`: the pair's normal at the last
-/// step, from which the guess `rho = h_p(n) / h_q(n)` is usually within a few ulps.
+/// step, whose guess `rho = h_p(n) / h_q(n)` is off by about one step's motion (1-3
+/// Newton steps instead of 4-6).
 ///
 /// `Separated` when `mu >= 1`. A pair whose projections on the normal nest (one
 /// interval inside the other) may be one shape inside the other: the chord method's
