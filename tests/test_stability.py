@@ -2,7 +2,8 @@
 
 benchmarks/stability.py bisects the largest stable step of many scenes
 (docs/robustness.md); here a few cheap ones: the check refuses a step beyond the
-estimate, the run is stable at half of it, and it blows up at five times it, so the
+estimate (beyond the undamped bound; it warns beyond the damped one), the run is stable
+at half of it, and it blows up at five times it, so the
 estimate is neither optimistic nor uselessly conservative. Stable: 20,000 steps without
 `deem.UnstableError` and the kinetic energy below ten times ``m g L`` at every record.
 """
@@ -65,8 +66,14 @@ def test_check_refuses_beyond_the_estimate_which_brackets_the_measured_limit(
 ):
     scene = column(aspect, count, material)
     critical = checks.critical_time_step(scene)
+    undamped = checks.critical_time_step(scene, damped=False)
     severity = lambda dt: {f.topic: f.severity for f in scene.replace(dt=dt).check()}  # noqa: E731
-    assert severity(1.01 * critical)["time_step"] == "error"
+    # Refused beyond 2/omega; beyond the damped step only warned (it may still run).
+    assert undamped >= critical
+    assert severity(1.01 * undamped)["time_step"] == "error"
+    assert severity(1.01 * critical)["time_step"] == (
+        "error" if undamped < 1.01 * critical else "warning"
+    )
     assert severity(0.5 * critical)["time_step"] == "warning"
     assert stable(scene, 0.5 * critical)
     assert not stable(scene, 5.0 * critical)

@@ -143,13 +143,17 @@ def _fmt(value: float) -> str:
     return f"{value:.3g}"
 
 
-def critical_time_step(scene: Scene) -> float:
-    """Estimated critical time step [s] of ``scene`` (see `_stability`)."""
-    return _stability(_Grains(scene))[0]
+def critical_time_step(scene: Scene, damped: bool = True) -> float:
+    """Estimated critical time step [s] of ``scene`` (see `_stability`): with its
+    dashpots (``damped``, the step the check resolves and warns at), or the undamped
+    bound ``2/omega`` beyond which the check refuses the scene."""
+    critical, undamped, _, _ = _stability(_Grains(scene))
+    return critical if damped else undamped
 
 
-def _stability(grains: _Grains) -> tuple[float, int, float]:
-    """Critical step, the grain that sets it, and the damping ratio of its mode.
+def _stability(grains: _Grains) -> tuple[float, float, int, float]:
+    """Critical step with damping, the undamped bound ``2/omega``, the grain that sets
+    them, and the damping ratio of its mode.
 
     Linearised, a contact is a spring ``k_n`` along the normal ``n`` and ``k_t`` along
     the tangent ``t`` at the contact point ``r`` (from the grain's center), and the
@@ -180,7 +184,9 @@ def _stability(grains: _Grains) -> tuple[float, int, float]:
     10, alone, in a column of three and in a pile of 40, the stable limit is 0.82 to 5.6
     times this estimate: below 1 only for undamped grains bouncing on a floor (the
     integration error at a contact's entry pumps energy in), above 2 for Table 1's
-    dashpots on elongated grains.
+    dashpots on elongated grains. So the check warns beyond this damped step and refuses
+    only beyond the undamped ``2/omega``: the paper's model A at dt = 1e-4 s (1.1 of the
+    damped step, 0.41 of ``2/omega``) runs 20 s of shaking stably (docs/accuracy.md).
     """
     free = np.flatnonzero(grains.free)
     s = np.linspace(0.0, 0.5 * np.pi, 33)[:, None]  # the quarter suffices by symmetry
@@ -225,27 +231,37 @@ def _stability(grains: _Grains) -> tuple[float, int, float]:
         grains.normal_damping[worst] * omega / (2.0 * kn[w]),
         grains.tangential_damping[worst] * omega / (2.0 * kt[w]) if kt[w] else 0.0,
     )
-    critical = theory.critical_time_step(kn[w] / omega2, kn[w])
-    return critical * (math.sqrt(1.0 + zeta**2) - zeta), int(worst), zeta
+    undamped = theory.critical_time_step(kn[w] / omega2, kn[w])
+    return undamped * (math.sqrt(1.0 + zeta**2) - zeta), undamped, int(worst), zeta
 
 
 def _time_step(grains: _Grains) -> list[Finding]:
     """dt against the critical step of the stiffest, lightest contact, rotation included."""
-    critical, worst, zeta = _stability(grains)
+    critical, undamped, worst, zeta = _stability(grains)
     m, a, b = grains.mass[worst], grains.a[worst], grains.b[worst]
     dt = grains.scene.dt
     where = (
         f"particle {worst} ({_fmt(m)} kg, semi-axes {_fmt(a)} x {_fmt(b)} m, "
         f"damping ratio {zeta:.2f})"
     )
-    if dt > critical:
+    if dt > undamped:
         return [
             Finding(
                 "error",
                 "time_step",
-                f"dt = {_fmt(dt)} s exceeds the critical step {_fmt(critical)} s of the "
-                f"stiffest contact of {where}: the integration blows up; use dt <= "
-                f"{_fmt(RESOLVED_FRACTION * critical)} s",
+                f"dt = {_fmt(dt)} s exceeds the undamped critical step 2/omega = "
+                f"{_fmt(undamped)} s of the stiffest contact of {where}: the integration "
+                f"blows up; use dt <= {_fmt(RESOLVED_FRACTION * critical)} s",
+            )
+        ]
+    if dt > critical:
+        return [
+            Finding(
+                "warning",
+                "time_step",
+                f"dt = {_fmt(dt)} s exceeds the critical step {_fmt(critical)} s of {where} "
+                f"(2/omega = {_fmt(undamped)} s lowered by the dashpots): it may blow up "
+                f"(docs/robustness.md); use dt <= {_fmt(RESOLVED_FRACTION * critical)} s",
             )
         ]
     if dt > RESOLVED_FRACTION * critical:
