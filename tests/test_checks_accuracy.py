@@ -65,11 +65,12 @@ def test_time_step_for_is_capped_at_the_resolved_limit():
 
 
 def test_round_down():
-    assert [checks.round_down(x) for x in (1e-4, 3.7e-5, 0.0274, 9.99)] == [
+    assert [checks.round_down(x) for x in (1e-4, 3.7e-5, 0.0274, 9.99, 8.98e-6)] == [
         1e-4,
         2e-5,
         0.02,
         5.0,
+        5e-6,  # the literal, not 5 * 1e-6 (one ulp below)
     ]
 
 

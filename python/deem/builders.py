@@ -262,14 +262,13 @@ def disk_on_slope(
 
 
 def resolved_time_step(scene: Scene) -> float:
-    """The largest 1, 2 or 5 x 10^k [s] within a tenth of the scene's critical step
-    (`deem.checks.critical_time_step`), the limit below which the scene check finds the
-    contact oscillation resolved. Builders use it when no ``dt`` is given."""
-    from deem.checks import RESOLVED_FRACTION, critical_time_step
+    """The largest 1, 2 or 5 x 10^k [s] within a tenth of the scene's damped critical step
+    (`deem.checks.critical_time_step`, rounded by `deem.checks.round_down`), the limit
+    below which the scene check finds the contact oscillation resolved. Builders use it
+    when no ``dt`` is given."""
+    from deem.checks import RESOLVED_FRACTION, critical_time_step, round_down
 
-    limit = RESOLVED_FRACTION * critical_time_step(scene)
-    exponent = math.floor(math.log10(limit))
-    return max(float(f"{m}e{exponent}") for m in (1, 2, 5) if float(f"{m}e{exponent}") <= limit)
+    return round_down(RESOLVED_FRACTION * critical_time_step(scene))
 
 
 def _with_time_step(scene: Scene, dt: float | None) -> Scene:
@@ -525,8 +524,9 @@ final material: switching to it (and its lighter damping) disturbs nothing."""
 DEPOSITION_STEP = 0.3
 """Time step of the deposition as a fraction of the critical step
 (`deem.checks.critical_time_step`): the fall and the settling need stability, not
-accuracy; the settled state is a static state whatever the step. The estimate is of
-one contact; a grain in a packing has several, which stiffens it: at 0.5 the disk
+accuracy; the settled state is a static state whatever the step. The estimate is taken
+on the stacked grains, which touch nothing yet, so it is that of a single contact; a
+grain in the packing has several, which stiffens it: at 0.5 the disk
 deposit of `model_b` heated up numerically and never settled, at 0.3 every deposit
 tried settled."""
 

@@ -312,7 +312,9 @@ def round_down(value: float) -> float:
     2e-05
     """
     exponent = math.floor(math.log10(value))
-    return max(m * 10.0**exponent for m in (1, 2, 5) if m * 10.0**exponent <= value * (1 + 1e-12))
+    # The decimal literal, so that 5e-06 comes out as such and not as 5 * 1e-06.
+    steps = (float(f"{m}e{exponent}") for m in (1, 2, 5))
+    return max(step for step in steps if step <= value * (1 + 1e-12))
 
 
 def time_step_for(scene: Scene, error: float = 1e-3) -> float:
