@@ -280,9 +280,14 @@ def test_builder_scenes_round_trip_through_files(small, tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("model", [builders.model_a, builders.model_b])
-def test_the_papers_models_are_500_grains_25_cm_high(model):
-    scene = model(0)
+@pytest.mark.parametrize(
+    ("model", "seed"),
+    # Seed 1 of model A holds a slowly decaying rocking pair: it settles only after 13 s
+    # of the trimmed pile's stage (`builders.EMBANKMENT_SETTLE_TIME`), a 3-4 min build.
+    [(builders.model_a, 0), (builders.model_a, 1), (builders.model_b, 0)],
+)
+def test_the_papers_models_are_500_grains_25_cm_high(model, seed):
+    scene = model(seed)
     assert len(scene.particles) == 500
     xy, half, bonded = tops(scene)
     assert (xy[:, 1] + half).max() == pytest.approx(0.25, abs=0.02)

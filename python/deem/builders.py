@@ -680,6 +680,15 @@ def _inside(scene: Scene, height: float, run: float, top_width: float) -> np.nda
     return (y <= height) & (np.abs(x) <= 0.5 * top_width + run * (height - y))
 
 
+EMBANKMENT_SETTLE_TIME = 30.0
+"""Default longest settling of each stage of `embankment` [s]. Most trimmed piles settle
+in 1-2 s, but in some a pair of grains inside the pile rocks in its pocket, the two
+counter-rotating and rolling on each other and on their neighbours: rolling without
+slip works the dashpots hardly at all, and the pair's kinetic energy decays with an
+e-folding time of about 7 s. Model A's seeds 1 and 3 (two such pairs, 4-8 mm/s, 0.15 mm
+amplitude) settled after 13 and 20 s of the trimmed pile's stage, and not in 10 s."""
+
+
 def embankment(
     grains: Grains,
     *,
@@ -690,7 +699,7 @@ def embankment(
     material: Material | None = None,
     dt: float | None = None,
     energy: float = SETTLE_ENERGY,
-    max_time: float = 10.0,
+    max_time: float = EMBANKMENT_SETTLE_TIME,
     seed: int = 0,
 ) -> Scene:
     """An embankment: grains deposited into a box, trimmed to a trapezoid, the bottom
@@ -724,7 +733,7 @@ def embankment(
         material: of the grains and the walls; default `preset_material`.
         dt: time step [s]; None: as for `deposit`.
         energy: settling threshold (`SETTLE_ENERGY`).
-        max_time: the longest settling allowed per stage [s].
+        max_time: the longest settling allowed per stage [s] (`EMBANKMENT_SETTLE_TIME`).
         seed: of the deposit (`deposit`).
 
     Raises:
@@ -830,13 +839,16 @@ def model_a(seed: int = 0, **options: object) -> Scene:
     why not the printed one). ``options`` go to `embankment` (e.g. ``material``).
 
     About 1100 grains are deposited and trimmed to 500 (about 65 of them the bonded
-    base); the build steps about 2 s of simulated time and takes 30-40 s on two busy
-    cores (the deposition of 1100 ellipses about 20 s), so build it once and
-    `Scene.save` it. Its time step is 5e-6 s (within a tenth of the critical step of
-    its most tightly packed elongated grains, `deem.checks.critical_time_step`). ``scene.check()``
-    finds no error; it warns that a few force-chain contacts start at several times the
-    mean static overlap (about 0.1 mm against a mean of 0.05 mm): they carry their
-    share of the weight, held by their contact history, and launch nothing."""
+    base); for seed 0 the build steps about 2 s of simulated time and takes 25-40 s on
+    two busy cores (the deposition of 1100 ellipses about 20 s), so build it once and
+    `Scene.save` it. Some seeds hold a slowly decaying rocking pair of grains and take
+    up to 20 s more of settling, 3-5 min (seeds 1 and 3; `EMBANKMENT_SETTLE_TIME`). Its
+    time step is `resolved_time_step`, 5e-6 s for seeds 0-4 (a tenth of the damped
+    critical step, 8.0e-5 .. 9.0e-5 s, set by an elongated grain in several contacts;
+    `deem.checks.critical_time_step`). ``scene.check()`` finds no error; it warns that a
+    few force-chain contacts start at several times the mean static overlap (about
+    0.1 mm against a mean of 0.05 mm): they carry their share of the weight, held by
+    their contact history, and launch nothing."""
     return embankment(
         MODEL_A_GRAINS,
         height=MODEL_HEIGHT,
@@ -851,7 +863,8 @@ def model_b(seed: int = 0, **options: object) -> Scene:
     """The paper's model B: 500 disks (`MODEL_B_GRAINS`), otherwise as `model_a`.
 
     About 1060 disks are deposited; the build takes about 7 s on two busy cores (the
-    deposition about 3.5 s); time step 1e-5 s."""
+    deposition about 3.5 s); time step 1e-5 s for seed 0 (a tenth of the damped
+    critical step 1.32e-4 s, set by a disk in five contacts)."""
     return embankment(
         MODEL_B_GRAINS,
         height=MODEL_HEIGHT,
