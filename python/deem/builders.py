@@ -685,8 +685,9 @@ EMBANKMENT_SETTLE_TIME = 30.0
 in 1-2 s, but in some a pair of grains inside the pile rocks in its pocket, the two
 counter-rotating and rolling on each other and on their neighbours: rolling without
 slip works the dashpots hardly at all, and the pair's kinetic energy decays with an
-e-folding time of about 7 s. Model A's seeds 1 and 3 (two such pairs, 4-8 mm/s, 0.15 mm
-amplitude) settled after 13 and 20 s of the trimmed pile's stage, and not in 10 s."""
+e-folding time of 5-7 s. Model A's seeds 1 and 3 (one such pair each, 4-13 mm/s, with
+98-99 % of the kinetic energy) settled after 13 and 20 s of the trimmed pile's stage,
+and not in 10 s (docs/sweeps.md)."""
 
 
 def embankment(
