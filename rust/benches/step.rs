@@ -60,12 +60,17 @@ fn settled_pile(n: usize, ellipses: bool, threads: usize, settle: u64) -> Simula
 
 fn piles(c: &mut Criterion) {
     // `cargo test --all-targets` runs each benchmark once in test mode (no `--bench`
-    // argument): settle only a few steps there, so that the test run stays short.
-    let settle = if std::env::args().any(|a| a == "--bench") {
-        8000
-    } else {
-        10
-    };
+    // argument): settle only a few steps there, and only the small piles, so that the
+    // test run stays short.
+    let bench = std::env::args().any(|a| a == "--bench");
+    let settle = if bench { 8000 } else { 10 };
+    // A pile is settled only when a filter given on the command line (a substring of
+    // the benchmark id, e.g. `disks/5000`) can select one of its cases.
+    let filters: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let wanted = |id: &str| filters.is_empty() || filters.iter().any(|f| id.contains(f.as_str()));
     let mut group = c.benchmark_group("pile");
     group
         .sample_size(10)
@@ -73,13 +78,17 @@ fn piles(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(3));
     for ellipses in [false, true] {
         let kind = if ellipses { "ellipses" } else { "disks" };
-        for n in [500usize, 5000, 50_000] {
+        for n in [500usize, 5000, 50_000, 100_000] {
+            let name = format!("{kind}/{n}");
+            if !wanted(&format!("pile/{name}/")) || (!bench && n > 5000) {
+                continue;
+            }
             // Settle once (on 2 threads), then time each thread count from that state.
             let settled = settled_pile(n, ellipses, 2, settle).state();
             for threads in [1usize, 2] {
                 let mut sim = Simulation::new(&settled, Some(threads)).unwrap();
                 group.throughput(Throughput::Elements(n as u64));
-                let id = BenchmarkId::new(format!("{kind}/{n}"), format!("{threads}t"));
+                let id = BenchmarkId::new(&name, format!("{threads}t"));
                 group.bench_function(id, |bch| bch.iter(|| sim.world.step().unwrap()));
             }
         }
