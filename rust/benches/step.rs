@@ -80,7 +80,10 @@ fn piles(c: &mut Criterion) {
         let kind = if ellipses { "ellipses" } else { "disks" };
         for n in [500usize, 5000, 50_000, 100_000] {
             let name = format!("{kind}/{n}");
-            if !wanted(&format!("pile/{name}/")) || (!bench && n > 5000) {
+            let selected = ["1t", "2t"]
+                .iter()
+                .any(|t| wanted(&format!("pile/{name}/{t}")));
+            if !selected || (!bench && n > 5000) {
                 continue;
             }
             // Settle once (on 2 threads), then time each thread count from that state.
