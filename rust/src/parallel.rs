@@ -1,13 +1,20 @@
 //! Where the step's parallel loops run: a simulation's own rayon thread pool (behind
 //! the `parallel` feature), or serially below the size where threads stop paying.
+//!
+//! Every parallel loop treats each element (a pair, a grain) on its own and writes only
+//! that element, so the results do not depend on how the loop is cut or on the thread
+//! count.
 
 use crate::error::DeemError;
 
-/// Loops shorter than this run serially even with a pool: below it the cost of
-/// waking the threads (a few microseconds) exceeds the work (~50 ns per disk pair).
-/// NOTE: a first guess; `benches/step.rs` could not resolve the crossover on the
-/// shared, overloaded machine it ran on (load average 7 on 2 cores).
-pub const CROSSOVER: usize = 512;
+/// Scenes with fewer grains than this step serially even with a pool: below it waking
+/// the threads for the step's loops costs more than the work they share.
+/// NOTE: before the whole step was parallel, a 500-disk pile ran slower on two threads
+/// than on one (`benches/step.rs`); this bound is not yet measured finely.
+pub const CROSSOVER: usize = 1000;
+
+/// The smallest chunk a parallel loop hands to a thread.
+const MIN_CHUNK: usize = 128;
 
 /// A simulation's executor: serial, or a local thread pool.
 #[derive(Debug)]
@@ -55,18 +62,69 @@ impl Executor {
         1
     }
 
-    /// Calls `f` on every item; in parallel when there is a pool and at least
-    /// `CROSSOVER` items. Each call sees only its own item, so the result does not
-    /// depend on the thread count.
-    pub fn for_each_mut<T: Send, F: Fn(&mut T) + Sync + Send>(&self, items: &mut [T], f: F) {
+    /// The pool, when a scene of `grains` grains should use it.
+    #[cfg(feature = "parallel")]
+    pub fn pool(&self, grains: usize) -> Option<&rayon::ThreadPool> {
+        self.pool.as_ref().filter(|_| grains >= CROSSOVER)
+    }
+
+    /// Runs `f` inside the pool when a scene of `grains` grains uses it (so that the
+    /// loops of a step wake the threads once), else on this thread.
+    pub fn install<R: Send>(&self, grains: usize, f: impl FnOnce() -> R + Send) -> R {
         #[cfg(feature = "parallel")]
-        if let Some(pool) = &self.pool {
-            if items.len() >= CROSSOVER {
-                use rayon::prelude::*;
-                pool.install(|| items.par_iter_mut().with_min_len(64).for_each(f));
-                return;
-            }
+        if let Some(pool) = self.pool(grains) {
+            return pool.install(f);
         }
-        items.iter_mut().for_each(f)
+        let _ = grains;
+        f()
+    }
+
+    /// The chunk length for a parallel loop over `len` elements of a scene of `grains`
+    /// grains, or `None` to run it serially.
+    pub fn chunk(&self, grains: usize, len: usize) -> Option<usize> {
+        let threads = self.threads();
+        (threads > 1 && grains >= CROSSOVER && len >= 2 * MIN_CHUNK)
+            .then(|| len.div_ceil(8 * threads).max(MIN_CHUNK))
     }
 }
+
+/// `chunked!(exec, grains, (s1, s2, ...), |base, c1: T1, c2: T2, ...| body, reduce)`: runs `body`
+/// over the mutable slices `s1, s2, ...` (all of one length), cut into chunks `c1, c2,
+/// ...` whose first element is element `base` of the slices, and folds the chunks'
+/// results with `reduce` in chunk order. In parallel on the executor's pool (see
+/// [`Executor::chunk`]), else one call on the whole slices. The body must treat each
+/// element on its own (and `reduce` be associative), so that the result is the same
+/// however the slices are cut.
+macro_rules! chunked {
+    ($exec:expr, $grains:expr, ($($s:expr),+ $(,)?), |$base:ident, $($c:ident: $t:ty),+| $body:expr, $reduce:expr) => {{
+        let body = |$base: usize, $($c: &mut [$t]),+| $body;
+        let ($($c,)+) = ($(&mut $s[..],)+);
+        let len = $crate::parallel::first_len!($($c),+);
+        match $exec.chunk($grains, len) {
+            #[cfg(feature = "parallel")]
+            Some(size) => {
+                use rayon::prelude::*;
+                let pool = $exec.pool($grains).expect("a chunk size implies a pool");
+                pool.install(|| {
+                    ($($c.par_chunks_mut(size),)+)
+                        .into_par_iter()
+                        .enumerate()
+                        .map(|(k, ($($c,)+))| body(k * size, $($c),+))
+                        .reduce_with($reduce)
+                        .expect("at least one chunk")
+                })
+            }
+            _ => body(0, $($c),+),
+        }
+    }};
+}
+
+/// The length of the first of a list of slices (a helper of `chunked!`).
+macro_rules! first_len {
+    ($first:ident $(, $rest:ident)*) => {
+        $first.len()
+    };
+}
+
+pub(crate) use chunked;
+pub(crate) use first_len;

@@ -34,8 +34,8 @@ fn one_two_and_four_threads_give_identical_runs() {
         let mut sim = Simulation::new(&spec, Some(threads)).unwrap();
         assert_eq!(sim.world.threads(), threads);
         sim.run(600, 50, 0).unwrap();
-        // Enough pairs for the parallel path to run.
-        assert!(sim.world.pairs.len() >= CROSSOVER);
+        // Enough grains for the parallel path to run.
+        assert!(sim.world.particles.len() >= CROSSOVER);
         (bits(&sim.world), sim.records().clone())
     };
     let (serial, records) = run(1);

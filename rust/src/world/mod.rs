@@ -11,11 +11,12 @@ use crate::excitation::Excitation;
 use crate::integrate;
 use crate::law::{LinearDashpot, Material};
 use crate::math::{perp, Real, Vector};
-use crate::parallel::Executor;
+use crate::parallel::{chunked, Executor};
 use crate::shape::Wall;
-use pairs::{PairContext, PairSlot};
+use pairs::{Incidence, PairContext, PairSlot};
 use particles::Particles;
 use spec::{Resume, SceneSpec};
+use std::sync::Arc;
 
 /// The Verlet skin as a fraction of the largest bounding radius: wide enough that a
 /// settled pile rarely rebuilds, narrow enough to add few idle candidate pairs.
@@ -52,7 +53,8 @@ pub struct World {
     grid: Grid,
     keys: Vec<(u32, u32)>,
     scratch: Vec<PairSlot>,
-    exec: Executor,
+    incidence: Incidence,
+    exec: Arc<Executor>,
 }
 
 impl World {
@@ -104,7 +106,8 @@ impl World {
             grid: Grid::new(skin),
             keys: Vec::new(),
             scratch: Vec::new(),
-            exec: Executor::new(threads)?,
+            incidence: Incidence::default(),
+            exec: Arc::new(Executor::new(threads)?),
         };
         world.rebuild_pairs();
         match &spec.resume {
@@ -138,6 +141,7 @@ impl World {
         self.grid.build(&bodies, &self.walls, &mut self.keys);
         self.rebuilds += 1;
         pairs::merge(&mut self.pairs, &self.keys, &mut self.scratch);
+        self.incidence.build(&self.pairs, p.len());
     }
 
     /// Installs the preloaded springs of `spec.history` on the pairs that touch now
@@ -192,9 +196,11 @@ impl World {
         }
     }
 
-    /// Evaluates every candidate pair and sums the forces onto the grains in pair order.
+    /// Evaluates every candidate pair, then sums the forces onto each grain in pair
+    /// order.
     fn forces(&mut self, advance: bool) -> Result<(), DeemError> {
         let p = &mut self.particles;
+        let n = p.len();
         let cx = PairContext {
             particles: p,
             walls: &self.walls,
@@ -204,31 +210,43 @@ impl World {
             dt: self.dt,
             advance,
         };
-        self.exec
-            .for_each_mut(&mut self.pairs, |slot| pairs::evaluate(slot, &cx));
-        p.force.iter_mut().for_each(|f| *f = Vector::zeros());
-        p.torque.iter_mut().for_each(|t| *t = 0.0);
-        let n = p.len();
-        for s in &self.pairs {
-            if s.contained {
-                return Err(DeemError::Contained {
-                    step: self.step,
-                    time: self.time,
-                    particle: s.i as usize,
-                    other: s.j as usize,
-                });
-            }
-            if !s.touching {
-                continue;
-            }
-            let (i, j) = (s.i as usize, s.j as usize);
-            p.force[i] -= s.force;
-            p.torque[i] += s.torque_i;
-            if j < n {
-                p.force[j] += s.force;
-                p.torque[j] += s.torque_j;
-            }
+        let contained = chunked!(
+            self.exec,
+            n,
+            (self.pairs),
+            |base, slots: PairSlot| {
+                let mut first = None;
+                for (k, slot) in slots.iter_mut().enumerate() {
+                    pairs::evaluate(slot, &cx);
+                    if slot.contained && first.is_none() {
+                        first = Some(base + k);
+                    }
+                }
+                first
+            },
+            |a: Option<usize>, b| a.or(b)
+        );
+        if let Some(q) = contained {
+            let s = &self.pairs[q];
+            return Err(DeemError::Contained {
+                step: self.step,
+                time: self.time,
+                particle: s.i as usize,
+                other: s.j as usize,
+            });
         }
+        let (slots, incidence) = (&self.pairs, &self.incidence);
+        chunked!(
+            self.exec,
+            n,
+            (p.force, p.torque),
+            |base, force: Vector, torque: Real| {
+                for k in 0..force.len() {
+                    (force[k], torque[k]) = incidence.sum(slots, base + k);
+                }
+            },
+            |_, _| ()
+        );
         Ok(())
     }
 
@@ -236,7 +254,7 @@ impl World {
     /// (the final half kick of a step, or 0 at the start of a simulation).
     fn accelerate(&mut self, dt: Real) -> Result<(), DeemError> {
         let field = self.gravity - self.excitation.acceleration(self.time);
-        match integrate::kick(&mut self.particles, dt, field) {
+        match integrate::kick(&mut self.particles, dt, field, &self.exec) {
             None => Ok(()),
             Some(particle) => Err(DeemError::NonFinite {
                 step: self.step,
@@ -248,7 +266,12 @@ impl World {
 
     /// Advances the world by one time step `dt` (see `integrate` for the scheme).
     pub fn step(&mut self) -> Result<(), DeemError> {
-        integrate::drift(&mut self.particles, self.dt);
+        let exec = Arc::clone(&self.exec);
+        exec.install(self.particles.len(), || self.advance())
+    }
+
+    fn advance(&mut self) -> Result<(), DeemError> {
+        integrate::drift(&mut self.particles, self.dt, &self.exec);
         self.step += 1;
         self.time = self.origin.0 + (self.step - self.origin.1) as Real * self.dt;
         if self.grid.needs_rebuild(&self.particles.position) {

@@ -3,10 +3,11 @@
 //! can be evaluated in parallel and summed onto the grains in a fixed order.
 
 use super::particles::Particles;
-use crate::contact::{shape_contact_warm, Contact, Proximity, Shape};
+use super::spec::ShapeKind;
+use crate::contact::{disk_disk, disk_wall, shape_contact_warm, Contact, Proximity, Shape};
 use crate::law::LinearDashpot;
 use crate::math::{cross, perp, Real, Vector};
-use crate::shape::Wall;
+use crate::shape::{Disk, Wall};
 
 /// One candidate pair `(i, j)`, `i < j`; `j >= n` is wall `j - n`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,6 +113,19 @@ pub struct PairContext<'a> {
 #[inline]
 pub fn geometry(slot: &mut PairSlot, p: &Particles, walls: &[Wall]) -> Proximity {
     let (i, j, n) = (slot.i as usize, slot.j as usize, p.len());
+    // A disk with a wall or a disk: the closed forms, without building the shapes.
+    if p.shape[i] == ShapeKind::Disk {
+        let disk = |k: usize| Disk {
+            center: p.position[k],
+            r: p.semi_axes[k][0],
+        };
+        if j >= n {
+            return disk_wall(&disk(i), &walls[j - n]);
+        }
+        if p.shape[j] == ShapeKind::Disk {
+            return disk_disk(&disk(i), &disk(j));
+        }
+    }
     let other = if j >= n {
         Shape::Wall(walls[j - n])
     } else {
@@ -223,6 +237,71 @@ pub fn evaluate(slot: &mut PairSlot, cx: &PairContext) {
     slot.overlap = c.overlap;
     slot.touching = true;
     slot.sliding = f.sliding;
+}
+
+/// Each grain's pairs in pair order, as a compressed sparse row list, so that the
+/// forces can be summed per grain (in parallel over grains) in the same order as a sum
+/// over the pairs in order would add them.
+#[derive(Debug, Clone, Default)]
+pub struct Incidence {
+    /// Grain `k`'s entries are `entries[start[k]..start[k + 1]]`.
+    start: Vec<u32>,
+    /// `2 q` where the grain is pair `q`'s `i`, `2 q + 1` where it is its `j`.
+    entries: Vec<u32>,
+    fill: Vec<u32>,
+}
+
+impl Incidence {
+    /// The incidence of `slots` on `n` grains.
+    pub fn build(&mut self, slots: &[PairSlot], n: usize) {
+        self.start.clear();
+        self.start.resize(n + 1, 0);
+        for s in slots {
+            self.start[s.i as usize + 1] += 1;
+            if (s.j as usize) < n {
+                self.start[s.j as usize + 1] += 1;
+            }
+        }
+        for k in 0..n {
+            self.start[k + 1] += self.start[k];
+        }
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.start[..n]);
+        self.entries.clear();
+        self.entries.resize(self.start[n] as usize, 0);
+        for (q, s) in slots.iter().enumerate() {
+            let q = 2 * q as u32;
+            let (i, j) = (s.i as usize, s.j as usize);
+            self.entries[self.fill[i] as usize] = q;
+            self.fill[i] += 1;
+            if j < n {
+                self.entries[self.fill[j] as usize] = q + 1;
+                self.fill[j] += 1;
+            }
+        }
+    }
+
+    /// The contact force and torque on grain `k` summed over its touching pairs in
+    /// pair order.
+    #[inline]
+    pub fn sum(&self, slots: &[PairSlot], k: usize) -> (Vector, Real) {
+        let (mut force, mut torque) = (Vector::zeros(), 0.0);
+        let range = self.start[k] as usize..self.start[k + 1] as usize;
+        for &e in &self.entries[range] {
+            let s = &slots[(e >> 1) as usize];
+            if !s.touching {
+                continue;
+            }
+            if e & 1 == 0 {
+                force -= s.force;
+                torque += s.torque_i;
+            } else {
+                force += s.force;
+                torque += s.torque_j;
+            }
+        }
+        (force, torque)
+    }
 }
 
 /// Rebuilds `slots` for the sorted `keys`, carrying each surviving pair's history over
