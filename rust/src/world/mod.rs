@@ -141,7 +141,7 @@ impl World {
         self.grid.build(&bodies, &self.walls, &mut self.keys);
         self.rebuilds += 1;
         pairs::merge(&mut self.pairs, &self.keys, &mut self.scratch);
-        self.incidence.build(&self.pairs, p.len());
+        self.incidence.invalidate();
     }
 
     /// Installs the preloaded springs of `spec.history` on the pairs that touch now
@@ -234,6 +234,25 @@ impl World {
                 particle: s.i as usize,
                 other: s.j as usize,
             });
+        }
+        if self.exec.chunk(n, n).is_none() {
+            // Serially a scatter in pair order is faster than the gather (it streams
+            // over the pairs once) and adds the same terms in the same order.
+            p.force.iter_mut().for_each(|f| *f = Vector::zeros());
+            p.torque.iter_mut().for_each(|t| *t = 0.0);
+            for s in self.pairs.iter().filter(|s| s.touching) {
+                let (i, j) = (s.i as usize, s.j as usize);
+                p.force[i] -= s.force;
+                p.torque[i] += s.torque_i;
+                if j < n {
+                    p.force[j] += s.force;
+                    p.torque[j] += s.torque_j;
+                }
+            }
+            return Ok(());
+        }
+        if self.incidence.is_stale() {
+            self.incidence.build(&self.pairs, n);
         }
         let (slots, incidence) = (&self.pairs, &self.incidence);
         chunked!(

@@ -249,11 +249,24 @@ pub struct Incidence {
     /// `2 q` where the grain is pair `q`'s `i`, `2 q + 1` where it is its `j`.
     entries: Vec<u32>,
     fill: Vec<u32>,
+    /// Whether the pairs changed since the last build.
+    stale: bool,
 }
 
 impl Incidence {
+    /// Marks the list out of date (the pairs were rebuilt).
+    pub fn invalidate(&mut self) {
+        self.stale = true;
+    }
+
+    /// Whether the list must be rebuilt before use.
+    pub fn is_stale(&self) -> bool {
+        self.stale || self.start.is_empty()
+    }
+
     /// The incidence of `slots` on `n` grains.
     pub fn build(&mut self, slots: &[PairSlot], n: usize) {
+        self.stale = false;
         self.start.clear();
         self.start.resize(n + 1, 0);
         for s in slots {
