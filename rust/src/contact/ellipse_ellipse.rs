@@ -35,6 +35,26 @@ pub struct EllipseContact {
     pub crossings: u8,
 }
 
+/// The center offset `d = c_q - c_p` in the world frame and in `p`'s and `q`'s body
+/// frames: the projections the cheap rejections and the frame share.
+struct Offset {
+    d: Vector,
+    dp: Vector,
+    dq: Vector,
+}
+
+impl Offset {
+    #[inline]
+    fn new(p: &Ellipse, q: &Ellipse, d: Vector) -> Offset {
+        let body = |axis: Vector| Vector::new(d.dot(&axis), d.dot(&perp(axis)));
+        Offset {
+            d,
+            dp: body(p.axis),
+            dq: body(q.axis),
+        }
+    }
+}
+
 /// Pair geometry in `p`'s scaled body frame (see the module doc).
 struct Frame {
     /// `q`'s center in `q`'s scaled body frame, relative to `p`'s center.
@@ -46,15 +66,14 @@ struct Frame {
 }
 
 impl Frame {
-    /// The frame of the pair `p`, `q` (`d = c_q - c_p`) and the quartic coefficients.
+    /// The frame of the pair `p`, `q` (center offset `o`) and the quartic coefficients.
     /// The base point faces `q` (where the crossings of a sane contact lie, near
     /// `t = 0`), so that the far point `X(inf) = -u0` lies well outside `q`; if it does
     /// not (deep or crossed pairs), the base is taken a quarter turn round, whichever
     /// side puts the far point farther out.
-    fn new(p: &Ellipse, q: &Ellipse, d: Vector) -> (Frame, [Real; 5]) {
-        let (e1, e2) = (p.axis, perp(p.axis));
-        let (f1, f2) = (q.axis, perp(q.axis));
-        let (cr, sr) = (f1.dot(&e1), f1.dot(&e2));
+    fn new(p: &Ellipse, q: &Ellipse, o: &Offset) -> (Frame, [Real; 5]) {
+        let f1 = q.axis;
+        let (cr, sr) = (f1.dot(&p.axis), f1.dot(&perp(p.axis)));
         // NOTE: reciprocals, not divisions, on this hot path: the rounding they add is
         // an eps-relative change of the inputs, inside the error model.
         let (ia, ib) = (1.0 / q.a, 1.0 / q.b);
@@ -62,10 +81,10 @@ impl Frame {
             [cr * p.a * ia, sr * p.b * ia],
             [-sr * p.a * ib, cr * p.b * ib],
         ];
-        let w = Vector::new(d.dot(&f1) * ia, d.dot(&f2) * ib);
+        let w = Vector::new(o.dq.x * ia, o.dq.y * ib);
         // Base point: p's support point along the center line (outward normal along
         // d), in the scaled frame (a (d.e1), b (d.e2)) normalised.
-        let dn = Vector::new(p.a * d.dot(&e1), p.b * d.dot(&e2));
+        let dn = Vector::new(p.a * o.dp.x, p.b * o.dp.y);
         let dn_len2 = dn.norm_squared();
         let u0 = if dn_len2 > 0.0 {
             dn * (1.0 / dn_len2.sqrt())
@@ -146,15 +165,20 @@ impl Frame {
     }
 }
 
-/// `t = tan(psi/2)` of the direction of `x`, a point near the unit circle, from the
-/// base point `u0`, or `None` near the far side `psi = pi`, where `t` blows up.
+/// `t = tan(psi/2)` of the directions of `x1` and `x2`, points near the circle of
+/// radius `r`, from the base point `u0`, or `None` if one is near the far side
+/// `psi = pi`, where `t` blows up.
 #[inline]
-fn parameter_of(u0: Vector, x: Vector) -> Option<Real> {
-    let (c, s) = (x.dot(&u0), x.dot(&perp(u0)));
-    // tan(psi/2) = sin / (1 + cos), taking |x| = 1: only a guess for Halley, and x is
+fn parameter_pair(u0: Vector, x1: Vector, x2: Vector, r: Real) -> Option<(Real, Real)> {
+    // tan(psi/2) = sin / (1 + cos), taking |x| = r: only a guess for Halley, and x is
     // last step's crossing, within a step's motion of the circle. Refuse within
-    // ~25 degrees of the far side.
-    (c > -0.9).then(|| s / (1.0 + c))
+    // ~25 degrees of the far side. One division for both.
+    let (n1, n2) = (r + x1.dot(&u0), r + x2.dot(&u0));
+    if !(n1 > 0.1 * r && n2 > 0.1 * r) {
+        return None;
+    }
+    let inv = 1.0 / (n1 * n2);
+    Some((x1.dot(&perp(u0)) * n2 * inv, x2.dot(&perp(u0)) * n1 * inv))
 }
 
 /// Contact of ellipses `p` and `q` by the chord method (DESIGN.md section 2).
@@ -198,13 +222,13 @@ pub fn ellipse_ellipse(
     if d2 >= reach * reach {
         return Proximity::Separated;
     }
-    let (e1, e2) = (p.axis, perp(p.axis));
+    let o = Offset::new(p, q, d);
     // Separating axis along the center line: sqrt(A) + sqrt(B) < |d|^2 with
     // A = h_p(d)^2, B = h_q(d)^2 (h of the unnormalised d is |d| times h of the unit
     // vector); squared twice to avoid the square roots: r = |d|^4 - A - B > 0 and
     // 4 A B < r^2.
-    let (hp1, hp2) = (p.a * d.dot(&e1), p.b * d.dot(&e2));
-    let (hq1, hq2) = (q.a * d.dot(&q.axis), q.b * d.dot(&perp(q.axis)));
+    let (hp1, hp2) = (p.a * o.dp.x, p.b * o.dp.y);
+    let (hq1, hq2) = (q.a * o.dq.x, q.b * o.dq.y);
     let (sa, sb) = (hp1 * hp1 + hp2 * hp2, hq1 * hq1 + hq2 * hq2);
     let r = d2 * d2 - sa - sb;
     if r > 0.0 && 4.0 * sa * sb < r * r {
@@ -223,8 +247,9 @@ fn chord_method(
     d: Vector,
     warm: Option<&[Vector; 2]>,
 ) -> Proximity<EllipseContact> {
-    let (e1, e2) = (p.axis, perp(p.axis));
-    let (frame, c) = Frame::new(p, q, d);
+    // NOTE: recomputed rather than passed, so that the rejections keep it in registers.
+    let o = Offset::new(p, q, d);
+    let (frame, c) = Frame::new(p, q, &o);
     // Fast path: Halley from last step's crossings, else from the quadratic model of
     // the quartic at the base point, else at its minimum near the base point; taken
     // only when it provably found the only two crossings.
@@ -245,7 +270,7 @@ fn chord_method(
             match n {
                 0 => {
                     // No crossing: nested iff one center lies inside the other ellipse.
-                    let dn = Vector::new(d.dot(&e1) / p.a, d.dot(&e2) / p.b);
+                    let dn = Vector::new(o.dp.x / p.a, o.dp.y / p.b);
                     return if dn.norm_squared() < 1.0 || frame.w.norm_squared() < 1.0 {
                         Proximity::Contained
                     } else {
@@ -263,19 +288,28 @@ fn chord_method(
     };
 
     // Chord direction in the scaled frame, without cancellation as t1 -> t2:
-    // X(t2) - X(t1) = 2 (t2 - t1) / ((1 + t1^2)(1 + t2^2)) [-(t1 + t2) u0 + (1 - t1 t2) perp(u0)].
+    // X(t2) - X(t1) = 2 (t2 - t1) / ((1 + t1^2)(1 + t2^2)) k, k = -(t1 + t2) u0 + (1 - t1 t2) perp(u0),
+    // and |k|^2 = (1 + t1^2)(1 + t2^2).
     let k = frame.u0 * (-(t1 + t2)) + perp(frame.u0) * (1.0 - t1 * t2);
-    let to_world = |x: Vector| e1 * (p.a * x.x) + e2 * (p.b * x.y);
-    let chord_dir = to_world(k);
-    let mut normal = perp(chord_dir) * (1.0 / chord_dir.norm());
+    let to_world = |x: Vector| p.axis * (p.a * x.x) + perp(p.axis) * (p.b * x.y);
+    // The normal, not yet normalised: g = perp(chord) in the world frame.
+    let mut g = perp(to_world(k));
     let (x1, x2) = frame.circle_pair(t1, t2);
     let (x1, x2) = (to_world(x1), to_world(x2));
     let mid = (x1 + x2) * 0.5;
-    let side = normal.dot(&d);
-    if side < 0.0 || (side == 0.0 && normal.dot(&mid) < 0.0) {
-        normal = -normal;
+    let mut side = g.dot(&o.d);
+    if side < 0.0 || (side == 0.0 && g.dot(&mid) < 0.0) {
+        g = -g;
+        side = -side;
     }
-    let overlap = p.support(normal) + q.support(normal) - normal.dot(&d);
+    // The supports of g are |g| times those of the normal: in p's body frame g is
+    // perp(diag(a, b) k), so h_p(g) = a b |k|; h_q(g) from q's body frame. Then one
+    // reciprocal normalises the normal and the overlap, and the three square roots
+    // are independent.
+    let inv_len = 1.0 / g.norm();
+    let hp = p.a * p.b * ((1.0 + t1 * t1) * (1.0 + t2 * t2)).sqrt();
+    let overlap = (hp + q.support(g) - side) * inv_len;
+    let normal = g * inv_len;
     // With two crossings P < 0 between them exactly when the far point is outside q
     // (c4 > 0): then the arc from x1 counter-clockwise to x2 is the one inside q.
     let (c1, c2) = if c[4] > 0.0 { (x1, x2) } else { (x2, x1) };
@@ -292,13 +326,13 @@ fn chord_method(
 
 /// Guesses for the crossings from last step's crossings `pts` (world frame).
 fn warm_guesses(p: &Ellipse, frame: &Frame, pts: &[Vector; 2]) -> Option<(Real, Real)> {
-    let (ia, ib) = (1.0 / p.a, 1.0 / p.b);
-    let param = |x: Vector| {
+    // The points in p's scaled frame times a b, so that no reciprocal is needed.
+    let ab = p.a * p.b;
+    let scaled = |x: Vector| {
         let local = x - p.center;
-        let scaled = Vector::new(local.dot(&p.axis) * ia, local.dot(&perp(p.axis)) * ib);
-        parameter_of(frame.u0, scaled)
+        Vector::new(p.b * local.dot(&p.axis), p.a * local.dot(&perp(p.axis)))
     };
-    Some((param(pts[0])?, param(pts[1])?))
+    parameter_pair(frame.u0, scaled(pts[0]), scaled(pts[1]), ab)
 }
 
 /// The two crossings near the guesses `ta`, `tb`, by Halley's method on `P` evaluated
@@ -521,7 +555,8 @@ mod tests {
                         "step {k}"
                     );
                     if let Some(old) = chord {
-                        let (frame, coef) = Frame::new(&p, &q, q.center - p.center);
+                        let (frame, coef) =
+                            Frame::new(&p, &q, &Offset::new(&p, &q, q.center - p.center));
                         let guess = warm_guesses(&p, &frame, &old);
                         let taken = guess.and_then(|(a, b)| two_crossings(&frame, &coef, a, b));
                         warm_taken += usize::from(taken.is_some());
