@@ -48,7 +48,13 @@ impl Ellipse {
     /// The radius of the bounding circle, `max(a, b)`.
     #[inline]
     pub fn bounding_radius(&self) -> Real {
-        self.a.max(self.b)
+        // NOTE: not `max`, whose NaN handling costs instructions; the semi-axes are
+        // validated positive.
+        if self.a > self.b {
+            self.a
+        } else {
+            self.b
+        }
     }
 }
 
