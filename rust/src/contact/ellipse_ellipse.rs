@@ -136,14 +136,19 @@ impl Frame {
         (x(t1, s2 * inv), x(t2, s1 * inv))
     }
 
-    /// `P(t)` and `P'(t)` from `V(t)` (see the module doc).
+    /// `P(t)` and its first three derivatives from `V(t)` (see the module doc).
     #[inline]
-    fn eval(&self, t: Real) -> (Real, Real) {
+    fn eval(&self, t: Real) -> [Real; 4] {
         let [v0, v1, v2] = self.v;
         let v = v0 + (v1 + v2 * t) * t;
         let dv = v1 + v2 * (2.0 * t);
         let s = 1.0 + t * t;
-        (v.norm_squared() - s * s, 2.0 * v.dot(&dv) - 4.0 * t * s)
+        [
+            v.norm_squared() - s * s,
+            2.0 * v.dot(&dv) - 4.0 * t * s,
+            2.0 * (dv.norm_squared() + 2.0 * v.dot(&v2)) - 4.0 * s - 8.0 * t * t,
+            12.0 * dv.dot(&v2) - 24.0 * t,
+        ]
     }
 
     /// Coefficients (low order first) of `P(t) = |V(t)|^2 - (1 + t^2)^2`.
@@ -257,7 +262,11 @@ fn chord_method(
     let (t1, t2, crossings) = match fast {
         Some((t1, t2)) => (t1, t2, 2),
         None => {
-            let (roots, n) = quartic_real_roots(&c, &|t| frame.eval(t));
+            let f = |t| {
+                let e = frame.eval(t);
+                (e[0], e[1])
+            };
+            let (roots, n) = quartic_real_roots(&c, &f);
             match n {
                 0 => {
                     // No crossing: nested iff one center lies inside the other ellipse.
@@ -335,14 +344,7 @@ fn two_crossings(frame: &Frame, c: &[Real; 5], ta: Real, tb: Real) -> Option<(Re
     if c[4] <= 0.0 {
         return None;
     }
-    // P and P' from V(t), which decide the roots; the second and third derivatives only shape the steps
-    // and the error prediction, so the coefficients give them.
-    let (c6, c12, c24) = (6.0 * c[3], 12.0 * c[4], 24.0 * c[4]);
-    let f = |t: Real| {
-        let (v, d1) = frame.eval(t);
-        [v, d1, 2.0 * c[2] + (c6 + c12 * t) * t, c6 + c24 * t]
-    };
-    let ((ta, da), (tb, db)) = halley_pair(&f, ta, tb)?;
+    let ((ta, da), (tb, db)) = halley_pair(&|t| frame.eval(t), ta, tb)?;
     let ((t1, d1), (t2, d2)) = if ta < tb {
         ((ta, da), (tb, db))
     } else {

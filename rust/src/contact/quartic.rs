@@ -131,7 +131,7 @@ pub(crate) fn halley_pair(
             t[k] -= h;
             slope[k] = d1;
             // The predicted error, times f1^2 (no division).
-            let err = (0.25 * d2 * d2 + (d3 * d1).abs() * (1.0 / 6.0)) * (h * h * h).abs();
+            let err = (0.25 * d2 * d2 + (d3 * d1).abs() / 6.0) * (h * h * h).abs();
             done[k] = err <= 2.0 * Real::EPSILON * (1.0 + t[k].abs()) * d1 * d1 || h == 0.0;
         }
         if !(t[0].is_finite() && t[1].is_finite()) {
