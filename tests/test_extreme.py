@@ -72,7 +72,9 @@ def test_very_stiff_contacts_are_refused_at_a_coarse_step_and_run_at_a_fine_one(
     coarse = scene.replace(dt=1e-5)
     finding = topics(coarse)["time_step"]
     assert finding.severity == "error" and "exceeds the undamped critical step" in finding.message
-    with pytest.raises(deem.DeemError, match="time_step: dt = 1e-05 s exceeds the undamped critical"):
+    with pytest.raises(
+        deem.DeemError, match="time_step: dt = 1e-05 s exceeds the undamped critical"
+    ):
         deem.Simulation(coarse)
     result = run(scene, 2000)
     assert result.particles["y"].max() <= 0.0075 + 1e-9
