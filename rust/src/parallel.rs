@@ -8,9 +8,10 @@
 use crate::error::DeemError;
 
 /// Scenes with fewer grains than this step serially even with a pool: below it waking
-/// the threads for the step's loops costs more than the work they share.
-/// NOTE: before the whole step was parallel, a 500-disk pile ran slower on two threads
-/// than on one (`benches/step.rs`); this bound is not yet measured finely.
+/// the threads for the step's loops costs more than the work they share. Measured with
+/// the parallel path forced at every size (`benches/step.rs`, 2-core VM, idle, 12 Dec
+/// 2026), 2 threads against 1: ellipse piles 1.05x at 500 grains and 1.33x at 1,000 and
+/// 2,000; disk piles 0.8-1.1x from 500 to 2,000 and 1.34x at 5,000 (memory-bound).
 pub const CROSSOVER: usize = 1000;
 
 /// The smallest chunk a parallel loop hands to a thread.
