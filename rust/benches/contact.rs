@@ -49,23 +49,25 @@ fn ellipse_pairs(
     .collect()
 }
 
-fn ellipses(c: &mut Criterion) {
-    let mut g = c.benchmark_group("ellipse_ellipse");
-    g.throughput(Throughput::Elements(N as u64));
-    // Overlapping by up to 1 % of the center distance along it (a few % of the minor
-    // semi-axis): a loaded pile's contacts.
+/// The ellipse pair sets both methods are timed on.
+struct PairSets {
+    /// Overlapping by up to 1 % of the center distance along it (a few % of the minor
+    /// semi-axis): a loaded pile's contacts.
+    overlapping: Vec<(Ellipse, Ellipse)>,
+    /// The same pairs one time step later (q moved by ~1e-4 of its size, turned by
+    /// 1e-4 rad), for the warm starts.
+    moved: Vec<(Ellipse, Ellipse)>,
+    /// Separated along the center line by 5 %: inside the bounding circles, rejected
+    /// by the support functions.
+    near_miss: Vec<(Ellipse, Ellipse)>,
+    /// Beyond the bounding circles.
+    far: Vec<(Ellipse, Ellipse)>,
+}
+
+fn pair_sets() -> PairSets {
     let touching = |r: &Proximity<EllipseContact>| matches!(r, Proximity::Touching(_));
     let overlapping = ellipse_pairs(0.99, 1, touching);
-    let chords: Vec<[Vector; 2]> = overlapping
-        .iter()
-        .map(|(p, q)| match ellipse_ellipse(p, q, None) {
-            Proximity::Touching(c) => c.chord,
-            other => panic!("bench pair not overlapping: {other:?}"),
-        })
-        .collect();
-    // The same pairs one time step later (q moved by ~1e-4 of its size, turned by
-    // 1e-4 rad), warm-started from the chords above.
-    let moved: Vec<(Ellipse, Ellipse)> = overlapping
+    let moved = overlapping
         .iter()
         .map(|(p, q)| {
             let axis = unit(q.axis.y.atan2(q.axis.x) + 1e-4);
@@ -73,14 +75,37 @@ fn ellipses(c: &mut Criterion) {
             (*p, Ellipse::new_unchecked(center, q.a, q.b, axis))
         })
         .collect();
-    // Separated along the center line by 5 %: inside the bounding circles, rejected
-    // by the support functions.
     let near_miss = ellipse_pairs(1.05, 2, |_| true);
-    let far: Vec<(Ellipse, Ellipse)> = ellipse_pairs(1.0, 3, |_| true)
+    let far = ellipse_pairs(1.0, 3, |_| true)
         .into_iter()
         .map(|(p, q)| {
             let c = q.center + (q.center - p.center) * 3.0;
             (p, Ellipse::new_unchecked(c, q.a, q.b, q.axis))
+        })
+        .collect();
+    PairSets {
+        overlapping,
+        moved,
+        near_miss,
+        far,
+    }
+}
+
+fn ellipses(c: &mut Criterion) {
+    let mut g = c.benchmark_group("ellipse_ellipse");
+    g.throughput(Throughput::Elements(N as u64));
+    let PairSets {
+        overlapping,
+        moved,
+        near_miss,
+        far,
+    } = pair_sets();
+    // Warm starts from the chords of the overlapping pairs.
+    let chords: Vec<[Vector; 2]> = overlapping
+        .iter()
+        .map(|(p, q)| match ellipse_ellipse(p, q, None) {
+            Proximity::Touching(c) => c.chord,
+            other => panic!("bench pair not overlapping: {other:?}"),
         })
         .collect();
     g.bench_function("overlapping_cold", |b| {
@@ -166,32 +191,18 @@ fn closed_forms(c: &mut Criterion) {
 fn perram_wertheim_pairs(c: &mut Criterion) {
     let mut g = c.benchmark_group("perram_wertheim");
     g.throughput(Throughput::Elements(N as u64));
-    let touching = |r: &Proximity<EllipseContact>| matches!(r, Proximity::Touching(_));
-    let overlapping = ellipse_pairs(0.99, 1, touching);
+    let PairSets {
+        overlapping,
+        moved,
+        near_miss,
+        far,
+    } = pair_sets();
+    // Warm starts from the normals of the overlapping pairs.
     let normals: Vec<Vector> = overlapping
         .iter()
         .map(|(p, q)| match perram_wertheim(p, q, None) {
             Proximity::Touching(c) => c.normal,
             other => panic!("bench pair not overlapping: {other:?}"),
-        })
-        .collect();
-    // One time step later, as for the chord method, warm-started from the normals.
-    let moved: Vec<(Ellipse, Ellipse)> = overlapping
-        .iter()
-        .map(|(p, q)| {
-            let axis = unit(q.axis.y.atan2(q.axis.x) + 1e-4);
-            (
-                *p,
-                Ellipse::new_unchecked(q.center + Vector::new(1e-6, -1e-6), q.a, q.b, axis),
-            )
-        })
-        .collect();
-    let near_miss = ellipse_pairs(1.05, 2, |_| true);
-    let far: Vec<(Ellipse, Ellipse)> = ellipse_pairs(1.0, 3, |_| true)
-        .into_iter()
-        .map(|(p, q)| {
-            let c = q.center + (q.center - p.center) * 3.0;
-            (p, Ellipse::new_unchecked(c, q.a, q.b, q.axis))
         })
         .collect();
     let cold = |name: &str, pairs: &[(Ellipse, Ellipse)], g: &mut criterion::BenchmarkGroup<_>| {
