@@ -10,6 +10,7 @@ from the kernel's own contact geometry (`deem.geometry`).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from numbers import Real
@@ -130,6 +131,11 @@ class _Grains:
             self._contacts = (i, j, *contacts(self, i, j))
         return self._contacts
 
+    @functools.cached_property
+    def stability(self) -> tuple[float, float, int, float]:
+        """`_stability` of these grains, computed once for all the findings."""
+        return _stability(self)
+
     def layers(self) -> tuple[int, float]:
         """Grain layers stacked along gravity, and the mean grain height along it."""
         h = self.support(slice(None), np.broadcast_to(self.up, (self.n, 2)))
@@ -147,7 +153,7 @@ def critical_time_step(scene: Scene, damped: bool = True) -> float:
     """Estimated critical time step [s] of ``scene`` (see `_stability`): with its
     dashpots (``damped``, the step the check resolves and warns at), or the undamped
     bound ``2/omega`` beyond which the check refuses the scene."""
-    critical, undamped, _, _ = _stability(_Grains(scene))
+    critical, undamped, _, _ = _Grains(scene).stability
     return critical if damped else undamped
 
 
@@ -237,7 +243,7 @@ def _stability(grains: _Grains) -> tuple[float, float, int, float]:
 
 def _time_step(grains: _Grains) -> list[Finding]:
     """dt against the critical step of the stiffest, lightest contact, rotation included."""
-    critical, undamped, worst, zeta = _stability(grains)
+    critical, undamped, worst, zeta = grains.stability
     m, a, b = grains.mass[worst], grains.a[worst], grains.b[worst]
     dt = grains.scene.dt
     where = (
@@ -342,7 +348,7 @@ def _advised(critical: float, error: float) -> float:
 
 def _accuracy(grains: _Grains) -> list[Finding]:
     """The expected error at the scene's dt, and the dt for 1e-3 (`time_step_for`)."""
-    dt, critical = grains.scene.dt, _stability(grains)[0]
+    dt, critical = grains.scene.dt, grains.stability[0]
     error = ACCURACY_CONSTANT * dt / critical
     better = _advised(critical, 1e-3)
     return [
