@@ -8,6 +8,7 @@ tests is the worker processes' start-up.
 from __future__ import annotations
 
 import doctest
+import functools
 import io
 import json
 import math
@@ -134,7 +135,8 @@ def peak_sliding(result: deem.Result) -> dict:
 
 
 def test_failed_points_are_recorded_and_rerun_on_request(tmp_path):
-    table = deem.sweep(
+    sweep = functools.partial(
+        deem.sweep,
         failing_scene,
         GRID,
         duration=DURATION,
@@ -143,6 +145,7 @@ def test_failed_points_are_recorded_and_rerun_on_request(tmp_path):
         progress=False,
         measure=peak_sliding,
     )
+    table = sweep()
     assert table.columns[:4] == ["point", "frequency", "a", "peak_sliding"]
     failed = table.filter(pl.col("status") == "failed").sort("frequency")
     assert failed["a"].to_list() == [0.015, 0.015]
@@ -160,27 +163,10 @@ def test_failed_points_are_recorded_and_rerun_on_request(tmp_path):
     assert row["status"] == "failed"
     # A resume skips failed points unless asked; asked, it runs them (and they fail again).
     stamp = (tmp_path / "runs" / failed["point"][1] / "row.json").stat().st_mtime_ns
-    again = deem.sweep(
-        failing_scene,
-        GRID,
-        duration=DURATION,
-        record_every=RECORD,
-        out=tmp_path,
-        progress=False,
-        measure=peak_sliding,
-    )
+    again = sweep()
     assert (tmp_path / "runs" / failed["point"][1] / "row.json").stat().st_mtime_ns == stamp
     assert again.equals(table)
-    deem.sweep(
-        failing_scene,
-        GRID,
-        duration=DURATION,
-        record_every=RECORD,
-        out=tmp_path,
-        progress=False,
-        measure=peak_sliding,
-        rerun_failed=True,
-    )
+    sweep(rerun_failed=True)
     assert (tmp_path / "runs" / failed["point"][1] / "row.json").stat().st_mtime_ns != stamp
 
 
