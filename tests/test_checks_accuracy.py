@@ -84,8 +84,8 @@ def test_check_states_the_expected_error():
     findings = [f for f in fig06_scene(2e-3).check() if f.topic == "accuracy"]
     assert len(findings) == 1 and findings[0].severity == "note"
     message = findings[0].message
-    # 0.1 * 2e-3 / 0.0274
-    assert "dt = 0.002 s (0.073 of the critical step)" in message
+    # 2e-3 / 0.0269 (the damped estimate: 2/omega = 0.0279 s, damping ratio 0.018)
+    assert "dt = 0.002 s (0.074 of the critical step)" in message
     assert "about 0.007" in message
     assert "dt = 0.0002 s for 1e-3" in message
 

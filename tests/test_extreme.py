@@ -127,10 +127,11 @@ def test_elongated_ellipses_in_a_dense_packing():
     ]
     scene = deem.Scene(particles=particles, walls=walls, material=MATERIAL, dt=1.0)
     scene = scene.replace(dt=builders.resolved_time_step(scene))
-    result = run(scene, 20000)
+    result = run(scene, round(0.1 / scene.dt))
     assert result.steps["four_crossing_contacts"].max() == 0
     # The stack topples in the box; the grains stay in it and their weight does no
-    # negative work (the centers' mean height does not rise).
+    # negative work over 0.1 s (the centers' mean height does not rise; the tilted
+    # grains start overlapping, and those springs lift the stack by 1 mm at first).
     p = result.particles
     first, last = p.filter(p["time"] == 0.0), p.filter(p["time"] == p["time"].max())
     assert (last["x"].abs() < 1.2 * a).all() and (last["y"] > 0.0).all()

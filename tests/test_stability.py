@@ -3,9 +3,13 @@
 benchmarks/stability.py bisects the largest stable step of many scenes
 (docs/robustness.md); here a few cheap ones: the check refuses a step beyond the
 estimate (beyond the undamped bound; it warns beyond the damped one), the run is stable
-at half of it, and it blows up at five times it, so the
-estimate is neither optimistic nor uselessly conservative. Stable: 20,000 steps without
-`deem.UnstableError` and the kinetic energy below ten times ``m g L`` at every record.
+at half of it, and it blows up at five times it undamped, ten times it with Table 1's
+dashpots, so the estimate is neither optimistic nor uselessly conservative. Stable:
+20,000 steps without `deem.UnstableError` and the kinetic energy below ten times
+``m g L`` at every record. (With dashpots the damped estimate is the limit where the
+damped modes turn unstable, rust/tests/stability.rs; bounded by the Coulomb cap and the
+no-tension clamp, they jitter and blow up only later: 8 times the estimate for the 3:1
+column, docs/robustness.md.)
 """
 
 from __future__ import annotations
@@ -76,4 +80,4 @@ def test_check_refuses_beyond_the_estimate_which_brackets_the_measured_limit(
     )
     assert severity(0.5 * critical)["time_step"] == "warning"
     assert stable(scene, 0.5 * critical)
-    assert not stable(scene, 5.0 * critical)
+    assert not stable(scene, (5.0 if material is UNDAMPED else 10.0) * critical)

@@ -546,9 +546,10 @@ DEPOSITION_STEP = 0.3
 (`deem.checks.critical_time_step`): the fall and the settling need stability, not
 accuracy; the settled state is a static state whatever the step. The estimate is taken
 on the stacked grains, which touch nothing yet, so it is that of a single contact; a
-grain in the packing has several, which stiffens it: at 0.5 the disk
-deposit of `model_b` heated up numerically and never settled, at 0.3 every deposit
-tried settled."""
+grain in the packing has several, which stiffens it: at 0.5 of the estimate before its
+damping factor was corrected (12 Dec 2026; the corrected one is 0.57-0.76 of it for
+these damping ratios) the disk deposit of `model_b` heated up numerically and never
+settled, at 0.3 every deposit tried settled."""
 
 BOTTOM_LAYER = 0.25
 """A grain belongs to the bottom layer, bonded to the base, when its lowest point is
@@ -863,8 +864,8 @@ def model_a(seed: int = 0, **options: object) -> Scene:
     base); the build takes 10-13 s for seeds 0, 1 and 3 (12 Dec 2026, load 3), so build
     it once and `Scene.save` it. Some seeds hold a slowly decaying rocking pair of
     grains, which the kinetic damping of `settle` stops (seeds 1 and 3). Its time step is
-    `resolved_time_step`, 5e-6 s for seeds 0-4 (a tenth of the damped
-    critical step, 8.0e-5 .. 9.0e-5 s, set by an elongated grain in several contacts;
+    `resolved_time_step`, 2e-6 s for seed 0 (a tenth of the damped critical step,
+    4.83e-5 s, set by an elongated grain in several contacts;
     `deem.checks.critical_time_step`). ``scene.check()`` finds no error; it warns that a
     few force-chain contacts start at several times the mean static overlap (about
     0.1 mm against a mean of 0.05 mm): they carry their share of the weight, held by

@@ -181,18 +181,27 @@ def _stability(grains: _Grains) -> tuple[float, float, int, float]:
     scene that packs later (a deposit starting loose) stiffens beyond it (see
     docs/robustness.md).
 
-    Damping lowers the limit of central differences to
-    ``2/omega (sqrt(1 + zeta^2) - zeta)`` (Belytschko, Liu & Moran, Nonlinear Finite
-    Elements, 2000, section 6.3), with ``zeta`` the larger of the normal and tangential
+    Damping lowers the limit to ``2/omega (sqrt(1 + 4 zeta^2) - 2 zeta)``: deem's
+    dashpots read the predicted end-of-step velocity ``v(t) + dt a(t)`` (which keeps the
+    step second order, `deem._core` pairs), and for ``x'' = -omega^2 x - 2 zeta omega x'``
+    that velocity Verlet's characteristic polynomial
+    ``r^3 + (w^2 + 3 w zeta - 2) r^2 + (1 - 4 w zeta) r + w zeta`` (``w = omega dt``)
+    has its root ``r = -1`` at ``w^2 + 8 w zeta = 4``. Central differences with the
+    lagged velocity allow ``2/omega (sqrt(1 + zeta^2) - zeta)`` (Belytschko, Liu & Moran,
+    Nonlinear Finite Elements, 2000, section 6.3): the predicted velocity doubles
+    damping's effect on the limit, and an over-damped mode needs ``2 zeta omega dt < 1``
+    where central differences allow 2. Such a mode does not blow up: the Coulomb cap
+    bounds the tangential forces, and the grains jitter and spin instead, so a pile never
+    comes to rest (rust/tests/stability.rs measures the limit). ``zeta`` is the larger of
+    the normal and tangential
     dashpots' ratios at the single-contact frequency ``sqrt(lambda_1 + lambda_2)``, not at
-    the packing's (there it would refuse steps that run well). Measured
-    (benchmarks/stability.py, docs/robustness.md) for disks and ellipses of aspect 1 to
-    10, alone, in a column of three and in a pile of 40, the stable limit is 0.82 to 5.6
-    times this estimate: below 1 only for undamped grains bouncing on a floor (the
-    integration error at a contact's entry pumps energy in), above 2 for Table 1's
-    dashpots on elongated grains. So the check warns beyond this damped step and refuses
-    only beyond the undamped ``2/omega``: the paper's model A at dt = 1e-4 s (1.1 of the
-    damped step, 0.41 of ``2/omega``) runs 20 s of shaking stably (docs/accuracy.md).
+    the packing's. Measured (docs/robustness.md): a clamped disk's limit is this to 3 %
+    for damping ratios 0 to 3; the step bench's tile and model A jitter beyond it and
+    stay at rest below it (model A: 1.06 of it at rest, 2.1 of it jittering). Blow-up
+    (benchmarks/stability.py, with the earlier factor) comes later, at 0.82 to 5.6 times
+    the estimate: below 1 only for undamped grains bouncing on a floor (the integration
+    error at a contact's entry pumps energy in). So the check warns beyond this damped
+    step and refuses only beyond the undamped ``2/omega``.
     """
     free = np.flatnonzero(grains.free)
     s = np.linspace(0.0, 0.5 * np.pi, 33)[:, None]  # the quarter suffices by symmetry
@@ -238,7 +247,8 @@ def _stability(grains: _Grains) -> tuple[float, float, int, float]:
         grains.tangential_damping[worst] * omega / (2.0 * kt[w]) if kt[w] else 0.0,
     )
     undamped = theory.critical_time_step(kn[w] / omega2, kn[w])
-    return undamped * (math.sqrt(1.0 + zeta**2) - zeta), undamped, int(worst), zeta
+    damped = undamped * (math.sqrt(1.0 + 4.0 * zeta**2) - 2.0 * zeta)
+    return damped, undamped, int(worst), zeta
 
 
 def _time_step(grains: _Grains) -> list[Finding]:
@@ -266,7 +276,8 @@ def _time_step(grains: _Grains) -> list[Finding]:
                 "warning",
                 "time_step",
                 f"dt = {_fmt(dt)} s exceeds the critical step {_fmt(critical)} s of {where} "
-                f"(2/omega = {_fmt(undamped)} s lowered by the dashpots): it may blow up "
+                f"(2/omega = {_fmt(undamped)} s lowered by the dashpots): the damped modes "
+                "are unstable, grains jitter and a pile never comes to rest, or it blows up "
                 f"(docs/robustness.md); use dt <= {_fmt(RESOLVED_FRACTION * critical)} s",
             )
         ]

@@ -30,7 +30,7 @@ fn wall(point: Vector, normal: Vector) -> WallSpec {
 /// One tile: `TILE` grains (ellipses 3:2 with a = 7.5 mm, or disks r = 6 mm; sizes
 /// +-10 %) dropped from a loose staggered lattice (odd rows shifted by half a spacing,
 /// so that no column can stand) into a box about three times as wide as the pile is
-/// high, and settled `settle` steps under strong damping. Returns the settled state
+/// high, and settled `settle` steps, quenched in rounds. Returns the settled state
 /// and the box width.
 fn settled_tile(ellipses: bool, settle: u64) -> (SceneSpec, Real) {
     let (a, b) = if ellipses {
@@ -65,9 +65,12 @@ fn settled_tile(ellipses: bool, settle: u64) -> (SceneSpec, Real) {
         wall(Vector::zeros(), Vector::new(1.0, 0.0)),
         wall(Vector::new(width, 0.0), Vector::new(-1.0, 0.0)),
     ];
-    // Table 1 springs; density 2e2 kg/m^2 (static overlaps stay small) and strong
-    // damping for the settling.
-    let material = Material::from_row([2.0e2, 3.0e4, 1.0e4, 20.0, 20.0, 0.5]);
+    // Table 1 springs and dashpots, density 2e2 kg/m^2 (static overlaps stay small).
+    // Stronger dashpots would not settle the tile faster: at 20 kg/s the damped modes of
+    // these light grains in the packing are beyond the step's stability limit (the scene
+    // check's `critical_time_step`: 7e-5 s for disks, 4e-5 s for ellipses, against
+    // dt = 1e-4 s), and the grains jitter and spin without coming to rest.
+    let material = Material::from_row([2.0e2, 3.0e4, 1.0e4, 5.0, 5.0, 0.5]);
     let spec = SceneSpec::new(particles, walls, material, 1e-4);
     let mut sim = Simulation::new(&spec, Some(1)).unwrap();
     // Settle in rounds, each ending with a quench (every velocity set to zero, the
