@@ -15,7 +15,9 @@ pub fn disk_disk(p: &Disk, q: &Disk) -> Proximity {
         return Proximity::Separated;
     }
     let dist = dist2.sqrt();
-    if dist + p.r.min(q.r) <= p.r.max(q.r) {
+    // `min`/`max` by one comparison (the radii are never NaN; `f64::min` pays for NaN).
+    let (small, large) = if p.r < q.r { (p.r, q.r) } else { (q.r, p.r) };
+    if dist + small <= large {
         return Proximity::Contained;
     }
     let normal = d / dist;

@@ -244,25 +244,13 @@ impl World {
         let contained = if self.exec.chunk(n, n).is_none() {
             // Serially each pair's force is added as soon as it is computed (one pass
             // over the pairs), the same terms in the same order as the gather below.
-            force.fill(Vector::zeros());
-            torque.fill(0.0);
-            let mut first = None;
-            let pairs = self.pairs.iter_mut().zip(&mut self.chords);
-            for (q, (slot, history)) in pairs.enumerate() {
-                if pairs::evaluate(slot, history, &cx) && first.is_none() {
-                    first = Some(q);
-                }
-                if slot.touching {
-                    let (i, j) = (slot.i as usize, slot.j as usize);
-                    force[i] -= slot.force;
-                    torque[i] += slot.torque_i(self.grains[i].position);
-                    if j < n {
-                        force[j] += slot.force;
-                        torque[j] += slot.torque_j(self.grains[j].position);
-                    }
-                }
-            }
-            first
+            pairs::evaluate_all(
+                &mut self.pairs,
+                &mut self.chords,
+                &cx,
+                &mut force,
+                &mut torque,
+            )
         } else {
             let contained = chunked!(
                 self.exec,

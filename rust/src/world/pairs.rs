@@ -203,17 +203,38 @@ pub fn geometry(
     method: ContactMethod,
 ) -> Proximity {
     let (i, j, n) = (slot.i as usize, slot.j as usize, p.len());
-    // A disk with a wall or a disk: the closed forms, without building the shapes.
     let gi = &grains[i];
-    if gi.disk {
-        if j >= n {
-            return disk_wall(&gi.disk(), &walls[j - n]);
-        }
-        let gj = &grains[j];
-        if gj.disk {
-            return disk_disk(&gi.disk(), &gj.disk());
-        }
-    }
+    let closed = if j >= n {
+        closed_form_wall(gi, &walls[j - n])
+    } else {
+        closed_form_grains(gi, &grains[j])
+    };
+    closed.unwrap_or_else(|| solved(slot, history, p, walls, method))
+}
+
+/// A disk with a wall in closed form, without building the shapes; `None` for an
+/// ellipse.
+#[inline(always)]
+fn closed_form_wall(gi: &Grain, wall: &Wall) -> Option<Proximity> {
+    gi.disk.then(|| disk_wall(&gi.disk(), wall))
+}
+
+/// Two disks in closed form; `None` unless both grains are disks.
+#[inline(always)]
+fn closed_form_grains(gi: &Grain, gj: &Grain) -> Option<Proximity> {
+    (gi.disk && gj.disk).then(|| disk_disk(&gi.disk(), &gj.disk()))
+}
+
+/// The geometry of a pair with an ellipse, by `method` (see [`geometry`]).
+#[inline(never)]
+fn solved(
+    slot: &PairSlot,
+    history: &mut ChordHistory,
+    p: &Particles,
+    walls: &[Wall],
+    method: ContactMethod,
+) -> Proximity {
+    let (i, j, n) = (slot.i as usize, slot.j as usize, p.len());
     let other = if j >= n {
         Shape::Wall(walls[j - n])
     } else {
@@ -254,15 +275,81 @@ pub fn geometry(
 ///   error `~ omega * (dr/dt) * dt` per unit time that does not average out in rocking
 ///   (both factors change sign together), so a rocking ellipse would ratchet downslope
 ///   without sliding.
+///
+/// Each kind of pair is written out as its own call of [`respond`], so that each is
+/// compiled with its side and its geometry known (a disk pair then tests nothing past
+/// the two disk flags).
 #[inline(always)]
 pub fn evaluate(slot: &mut PairSlot, history: &mut ChordHistory, cx: &PairContext) -> bool {
     let p = cx.particles;
     let (i, j, n) = (slot.i as usize, slot.j as usize, p.len());
-    let grains = cx.grains;
-    let c: Contact = match geometry(slot, history, p, grains, cx.walls, cx.method) {
+    let gi = &cx.grains[i];
+    if j < n {
+        let gj = &cx.grains[j];
+        let proximity = match closed_form_grains(gi, gj) {
+            Some(proximity) => return respond(slot, proximity, gi, Some(gj), gj.material, cx),
+            None => solved(slot, history, p, cx.walls, cx.method),
+        };
+        respond(slot, proximity, gi, Some(gj), gj.material, cx)
+    } else {
+        let w = j - n;
+        let proximity = closed_form_wall(gi, &cx.walls[w])
+            .unwrap_or_else(|| solved(slot, history, p, cx.walls, cx.method));
+        respond(slot, proximity, gi, None, cx.wall_material[w], cx)
+    }
+}
+
+/// Evaluates every pair in order (`evaluate`) and sums the forces and torques onto
+/// the grains, each touching pair's added as soon as it is computed: the serial step's
+/// one pass over the pairs, the same terms in the same order as [`Incidence::sum`]
+/// gathers them. Returns the first pair found contained, if any.
+pub fn evaluate_all(
+    slots: &mut [PairSlot],
+    chords: &mut [ChordHistory],
+    cx: &PairContext,
+    force: &mut [Vector],
+    torque: &mut [Real],
+) -> Option<usize> {
+    force.fill(Vector::zeros());
+    torque.fill(0.0);
+    let (n, grains) = (cx.particles.len(), cx.grains);
+    let mut first = None;
+    for (q, (slot, history)) in slots.iter_mut().zip(chords).enumerate() {
+        if evaluate(slot, history, cx) && first.is_none() {
+            first = Some(q);
+        }
+        if slot.touching {
+            let (i, j) = (slot.i as usize, slot.j as usize);
+            force[i] -= slot.force;
+            torque[i] += slot.torque_i(grains[i].position);
+            if j < n {
+                force[j] += slot.force;
+                torque[j] += slot.torque_j(grains[j].position);
+            }
+        }
+    }
+    first
+}
+
+/// The law's response to the pair's `proximity` (see [`evaluate`]): `gj` is the second
+/// grain, `None` for a wall, and `m_j` the second side's material.
+#[inline(always)]
+fn respond(
+    slot: &mut PairSlot,
+    proximity: Proximity,
+    gi: &Grain,
+    gj: Option<&Grain>,
+    m_j: u32,
+    cx: &PairContext,
+) -> bool {
+    let c: Contact = match proximity {
         Proximity::Touching(c) => c,
+        // A slot that did not touch is released already: no stores (a quarter of the
+        // candidates of a settled pile; the slots are streamed every step).
         Proximity::Separated => {
-            slot.release();
+            if slot.touching {
+                slot.release();
+            }
             return false;
         }
         Proximity::Contained => {
@@ -270,32 +357,21 @@ pub fn evaluate(slot: &mut PairSlot, history: &mut ChordHistory, cx: &PairContex
             return true;
         }
     };
-    let wall = j >= n;
-    let gi = &grains[i];
-    // A wall pair reads no `gj`: its side is the wall.
-    let gj = &grains[if wall { i } else { j }];
-    let m_j = if wall {
-        cx.wall_material[j - n]
-    } else {
-        gj.material
-    };
     let law = &cx.laws[gi.material as usize * cx.materials + m_j as usize];
     let (dt, half) = (cx.dt, 0.5 * cx.dt);
 
-    let vrel = if wall {
-        -gi.predicted_at(c.point)
-    } else {
-        gj.predicted_at(c.point) - gi.predicted_at(c.point)
+    let vrel = match gj {
+        Some(gj) => gj.predicted_at(c.point) - gi.predicted_at(c.point),
+        None => -gi.predicted_at(c.point),
     };
     let t = perp(c.normal);
     let slip = if cx.advance && slot.touching {
         let x = 0.5 * (slot.point + c.point);
         let sum = slot.normal + c.normal;
         let t_mid = perp(sum / sum.norm());
-        let v = if wall {
-            -gi.midstep_at(x, half)
-        } else {
-            gj.midstep_at(x, half) - gi.midstep_at(x, half)
+        let v = match gj {
+            Some(gj) => gj.midstep_at(x, half) - gi.midstep_at(x, half),
+            None => -gi.midstep_at(x, half),
         };
         dt * v.dot(&t_mid)
     } else {
