@@ -310,9 +310,11 @@ pub fn evaluate_all(
     force: &mut [Vector],
     torque: &mut [Real],
 ) -> Option<usize> {
+    let n = cx.particles.len();
+    // Every array cut to `n`, so that one test of an index against `n` covers all.
+    let (force, torque, grains) = (&mut force[..n], &mut torque[..n], &cx.grains[..n]);
     force.fill(Vector::zeros());
     torque.fill(0.0);
-    let (n, grains) = (cx.particles.len(), cx.grains);
     let mut first = None;
     for (q, (slot, history)) in slots.iter_mut().zip(chords).enumerate() {
         if evaluate(slot, history, cx) && first.is_none() {
