@@ -4,12 +4,17 @@
 //!
 //! One step from `t` to `t + dt`:
 //! 1. `drift`: `v(t + dt/2) = v(t) + dt/2 a(t)`, `x(t + dt) = x(t) + dt v(t + dt/2)`
-//!    (likewise `omega` and the angle);
+//!    (likewise `omega` and the angle), packing the grains for the pair loop as it goes;
 //! 2. the contact forces at `x(t + dt)` (`world::pairs::evaluate`);
-//! 3. `kick`: `a(t + dt)` from the forces, `v(t + dt) = v(t + dt/2) + dt/2 a(t + dt)`.
+//! 3. `kick`: `a(t + dt)` from the forces (gathered per grain from the pairs first when
+//!    the pairs were evaluated in parallel), `v(t + dt) = v(t + dt/2) + dt/2 a(t + dt)`.
+//!
+//! Each of the two passes over the grains is one parallel loop: a step has three
+//! (drift, pairs, kick), each a point where the threads wait for each other.
 
 use crate::math::{unit, Real, Vector};
 use crate::parallel::{chunked, Executor};
+use crate::world::pairs::{Grain, GrainArrays, Incidence, PairSlot};
 use crate::world::particles::Particles;
 use crate::world::spec::ShapeKind;
 
@@ -21,19 +26,33 @@ fn part<T>(s: &[T], base: usize, len: usize) -> &[T] {
     &s[base..base + len]
 }
 
-/// Step 1: half kick with `a(t)`, then drift the positions and angles a full step.
-/// Returns whether a grain ended farther than `sqrt(limit)` from its position in
-/// `since` (the broadphase's rebuild test, taken in the same pass).
-pub fn drift(p: &mut Particles, dt: Real, exec: &Executor, since: &[Vector], limit: Real) -> bool {
+/// Step 1: half kick with `a(t)`, then drift the positions and angles a full step, and
+/// pack every grain into `grains` (`p.len()` of them) for the pair loop, each chunk
+/// while it is in cache. Returns whether a grain ended farther than `sqrt(limit)` from
+/// its position in `since` (the broadphase's rebuild test, taken in the same pass).
+pub fn drift(
+    p: &mut Particles,
+    grains: &mut [Grain],
+    dt: Real,
+    exec: &Executor,
+    (since, limit): (&[Vector], Real),
+) -> bool {
     let half = 0.5 * dt;
     let n = p.len();
     let (acceleration, alpha) = (&p.acceleration, &p.angular_acceleration);
     let (shape, bonded) = (&p.shape, &p.bonded);
+    let (semi_axes, material) = (&p.semi_axes, &p.material);
     chunked!(
         exec,
         n,
-        (p.velocity, p.omega, p.position, p.angle, p.axis),
-        |base, velocity: Vector, omega: Real, position: Vector, angle: Real, axis: Vector| {
+        (p.velocity, p.omega, p.position, p.angle, p.axis, grains),
+        |base,
+         velocity: Vector,
+         omega: Real,
+         position: Vector,
+         angle: Real,
+         axis: Vector,
+         grains: Grain| {
             let len = velocity.len();
             let (omega, position) = (&mut omega[..len], &mut position[..len]);
             let (angle, axis) = (&mut angle[..len], &mut axis[..len]);
@@ -57,18 +76,45 @@ pub fn drift(p: &mut Particles, dt: Real, exec: &Executor, since: &[Vector], lim
                     axis[k] = unit(angle[k]);
                 }
             }
+            let arrays = GrainArrays {
+                position,
+                velocity,
+                omega,
+                acceleration,
+                angular_acceleration: alpha,
+                semi_axes: part(semi_axes, base, len),
+                material: part(material, base, len),
+                shape,
+            };
+            Grain::pack(grains, &arrays, half);
             moved
         },
         |a, b| a | b
     )
 }
 
-/// Step 3: accelerations from the summed contact forces plus the uniform field `field`
-/// (gravity minus the base acceleration), then the second half kick. Returns the first
-/// free grain whose state is no longer finite, if any.
+/// Where the kick takes each grain's contact force and torque from.
+#[derive(Debug, Clone, Copy)]
+pub enum Forces<'a> {
+    /// Already summed into `Particles::force` and `torque` (the serial pair loop).
+    Summed,
+    /// Summed here per grain from the pairs' forces, in pair order (`Incidence::sum`),
+    /// `Particles::force` and `torque` left as they were.
+    Gather(&'a [PairSlot], &'a Incidence),
+}
+
+/// Step 3: accelerations from the contact forces (`forces`) plus the uniform field
+/// `field` (gravity minus the base acceleration), then the second half kick. Returns the
+/// first free grain whose state is no longer finite, if any.
 // `x - x` below is the finiteness test, not a slip (see the comment there).
 #[allow(clippy::eq_op)]
-pub fn kick(p: &mut Particles, dt: Real, field: Vector, exec: &Executor) -> Option<usize> {
+pub fn kick(
+    p: &mut Particles,
+    forces: Forces,
+    dt: Real,
+    field: Vector,
+    exec: &Executor,
+) -> Option<usize> {
     let half = 0.5 * dt;
     let n = p.len();
     let (force, torque) = (&p.force, &p.torque);
@@ -94,8 +140,12 @@ pub fn kick(p: &mut Particles, dt: Real, field: Vector, exec: &Executor) -> Opti
                 if bonded[k] {
                     continue;
                 }
-                let a = force[k] * inverse_mass[k] + field;
-                let alpha = torque[k] * inverse_inertia[k];
+                let (f, t) = match forces {
+                    Forces::Summed => (force[k], torque[k]),
+                    Forces::Gather(slots, incidence) => incidence.sum(slots, base + k, position[k]),
+                };
+                let a = f * inverse_mass[k] + field;
+                let alpha = t * inverse_inertia[k];
                 acceleration[k] = a;
                 angular_acceleration[k] = alpha;
                 let (v, w) = (velocity[k] + a * half, omega[k] + alpha * half);

@@ -7,12 +7,27 @@
 
 use crate::error::DeemError;
 
-/// Scenes with fewer grains than this step serially even with a pool: below it waking
-/// the threads for the step's loops costs more than the work they share. Measured with
-/// the parallel path forced at every size (`benches/step.rs`, 2-core VM, idle, 12 Dec
-/// 2026), 2 threads against 1: ellipse piles 1.05x at 500 grains and 1.33x at 1,000 and
-/// 2,000; disk piles 0.8-1.1x from 500 to 2,000 and 1.34x at 5,000 (memory-bound).
-pub const CROSSOVER: usize = 1000;
+/// Scenes with less work per step than this step serially even with a pool: below it
+/// waking the threads for the step's loops costs more than the work they share. The
+/// work is counted in disks, an ellipse weighing [`ELLIPSE_WORK`] disks
+/// ([`crossover`]). MEASURED-CROSSOVER
+pub const CROSSOVER: usize = 2000;
+
+/// What an ellipse weighs against a disk in the work of a step: an ellipse pair that
+/// touches costs about 14x a disk pair (130 against 9 ns, README "Speed"), but a pile's
+/// step, its grain loops and idle pairs included, costs 3.5-4.6x a disk pile's.
+pub const ELLIPSE_WORK: usize = 4;
+
+/// The grain count from which a scene of `disks` disks and `ellipses` ellipses steps in
+/// parallel: [`CROSSOVER`] disks, [`CROSSOVER`] / [`ELLIPSE_WORK`] ellipses, in between
+/// for a mix (its work per grain interpolated).
+pub fn crossover(disks: usize, ellipses: usize) -> usize {
+    let work = disks + ELLIPSE_WORK * ellipses;
+    if work == 0 {
+        return CROSSOVER;
+    }
+    (CROSSOVER * (disks + ellipses)).div_ceil(work)
+}
 
 /// The smallest chunk a parallel loop hands to a thread.
 const MIN_CHUNK: usize = 128;
@@ -22,12 +37,15 @@ const MIN_CHUNK: usize = 128;
 pub struct Executor {
     #[cfg(feature = "parallel")]
     pool: Option<rayon::ThreadPool>,
+    /// Scenes with fewer grains step serially.
+    crossover: usize,
 }
 
 impl Executor {
     /// `threads` workers (`None`: rayon's default, which honours `RAYON_NUM_THREADS`
     /// and otherwise uses every core). One thread, or a build without the `parallel`
-    /// feature, runs serially.
+    /// feature, runs serially. Scenes from [`CROSSOVER`] grains use the threads (see
+    /// [`Executor::with_crossover`]).
     pub fn new(threads: Option<usize>) -> Result<Self, DeemError> {
         if threads == Some(0) {
             return Err(DeemError::invalid("threads", "must be >= 1", 0));
@@ -45,12 +63,26 @@ impl Executor {
                     })?;
                 (pool.current_num_threads() > 1).then_some(pool)
             };
-            Ok(Executor { pool })
+            Ok(Executor {
+                pool,
+                crossover: CROSSOVER,
+            })
         }
         #[cfg(not(feature = "parallel"))]
         {
             let _ = threads;
-            Ok(Executor {})
+            Ok(Executor {
+                crossover: CROSSOVER,
+            })
+        }
+    }
+
+    /// The executor with scenes from `grains` grains using the threads (for a scene,
+    /// [`crossover`] of its shapes).
+    pub fn with_crossover(self, grains: usize) -> Self {
+        Executor {
+            crossover: grains,
+            ..self
         }
     }
 
@@ -59,7 +91,13 @@ impl Executor {
         Executor {
             #[cfg(feature = "parallel")]
             pool: None,
+            crossover: CROSSOVER,
         }
+    }
+
+    /// The grain count from which scenes use the threads.
+    pub fn crossover(&self) -> usize {
+        self.crossover
     }
 
     /// The number of threads the loops use.
@@ -74,7 +112,7 @@ impl Executor {
     /// The pool, when a scene of `grains` grains should use it.
     #[cfg(feature = "parallel")]
     pub fn pool(&self, grains: usize) -> Option<&rayon::ThreadPool> {
-        self.pool.as_ref().filter(|_| grains >= CROSSOVER)
+        self.pool.as_ref().filter(|_| grains >= self.crossover)
     }
 
     /// Runs `f` inside the pool when a scene of `grains` grains uses it (so that the
@@ -92,7 +130,7 @@ impl Executor {
     /// grains, or `None` to run it serially.
     pub fn chunk(&self, grains: usize, len: usize) -> Option<usize> {
         let threads = self.threads();
-        (threads > 1 && grains >= CROSSOVER && len >= 2 * MIN_CHUNK)
+        (threads > 1 && grains >= self.crossover && len >= 2 * MIN_CHUNK)
             .then(|| len.div_ceil(8 * threads).max(MIN_CHUNK))
     }
 }
@@ -137,3 +175,17 @@ macro_rules! first_len {
 
 pub(crate) use chunked;
 pub(crate) use first_len;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_crossover_weighs_ellipses() {
+        assert_eq!(crossover(10, 0), CROSSOVER);
+        assert_eq!(crossover(0, 10), CROSSOVER / ELLIPSE_WORK);
+        assert_eq!(crossover(0, 0), CROSSOVER);
+        // Half and half: 2.5 disks of work per grain.
+        assert_eq!(crossover(50, 50), (2 * CROSSOVER).div_ceil(5));
+    }
+}

@@ -5,7 +5,7 @@ mod common;
 
 use deem::law::Material;
 use deem::parallel::CROSSOVER;
-use deem::{Simulation, World};
+use deem::{SceneSpec, Simulation, World};
 
 fn bits(w: &World) -> Vec<u64> {
     let p = &w.particles;
@@ -26,16 +26,15 @@ fn bits(w: &World) -> Vec<u64> {
     out.into_iter().map(f64::to_bits).collect()
 }
 
-#[test]
-fn one_two_and_four_threads_give_identical_runs() {
-    let material = Material::from_row([2.0e2, 3.0e4, 1.0e4, 1.0, 1.0, 0.5]);
-    let spec = common::lattice(40, 25, 0.0245, 0.012, 0.008, 0.3, true, material, 1e-4, 5);
+/// Runs `spec` 600 steps on 1, 2 and 4 threads, which must step in parallel, and checks
+/// that the states and records agree bit for bit.
+fn identical_runs(spec: &SceneSpec) {
     let run = |threads: usize| {
-        let mut sim = Simulation::new(&spec, Some(threads)).unwrap();
+        let mut sim = Simulation::new(spec, Some(threads)).unwrap();
         assert_eq!(sim.world.threads(), threads);
         sim.run(600, 50, 0).unwrap();
-        // Enough grains for the parallel path to run.
-        assert!(sim.world.particles.len() >= CROSSOVER);
+        // Enough work for the parallel path to run.
+        assert!(sim.world.particles.len() >= sim.world.executor().crossover());
         (bits(&sim.world), sim.records().clone())
     };
     let (serial, records) = run(1);
@@ -46,4 +45,21 @@ fn one_two_and_four_threads_give_identical_runs() {
         assert!(state == serial, "{threads} threads differ from 1");
         assert!(rec == records, "{threads} threads: records differ");
     }
+}
+
+#[test]
+fn one_two_and_four_threads_give_identical_runs() {
+    let material = Material::from_row([2.0e2, 3.0e4, 1.0e4, 1.0, 1.0, 0.5]);
+    // 1,000 grains, a third of them disks.
+    let spec = common::lattice(40, 25, 0.0245, 0.012, 0.008, 0.3, true, material, 1e-4, 5);
+    identical_runs(&spec);
+}
+
+#[test]
+fn a_model_a_sized_ellipse_scene_runs_in_parallel_identically() {
+    let material = Material::from_row([2.0e2, 3.0e4, 1.0e4, 1.0, 1.0, 0.5]);
+    // 576 ellipses: above the ellipse crossover, below the disk one.
+    let spec = common::lattice(24, 24, 0.0245, 0.012, 0.008, 0.3, false, material, 1e-4, 7);
+    assert!(spec.particles.len() < CROSSOVER);
+    identical_runs(&spec);
 }

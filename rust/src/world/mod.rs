@@ -11,11 +11,12 @@ use crate::excitation::Excitation;
 use crate::integrate;
 use crate::law::{LinearDashpot, Material};
 use crate::math::{perp, Real, Vector};
-use crate::parallel::{chunked, Executor};
+use crate::parallel::{self, chunked, Executor};
 use crate::shape::Wall;
-use pairs::{ChordHistory, Grain, Incidence, PairContext, PairSlot, Scratch};
+use integrate::Forces;
+use pairs::{ChordHistory, Grain, GrainArrays, Incidence, PairContext, PairSlot, Scratch};
 use particles::Particles;
-use spec::{Resume, SceneSpec};
+use spec::{Resume, SceneSpec, ShapeKind};
 use std::sync::Arc;
 
 /// The Verlet skin as a fraction of the largest bounding radius: wide enough that a
@@ -91,6 +92,11 @@ impl World {
         } else {
             1.0
         };
+        let n = particles.len();
+        let ellipses = (particles.shape.iter())
+            .filter(|&&s| s == ShapeKind::Ellipse)
+            .count();
+        let crossover = parallel::crossover(n - ellipses, ellipses);
         let mut world = World {
             particles,
             walls,
@@ -113,14 +119,16 @@ impl World {
             grid: Grid::new(skin),
             keys: Vec::new(),
             scratch: Scratch::default(),
-            grains: Vec::new(),
+            // Packed by each step's drift (and `pack` for the first forces).
+            grains: vec![Grain::default(); n],
             incidence: Incidence::default(),
-            exec: Arc::new(Executor::new(threads)?),
+            exec: Arc::new(Executor::new(threads)?.with_crossover(crossover)),
         };
         world.rebuild_pairs();
         match &spec.resume {
             Some(r) => world.resume(spec, r),
             None => {
+                world.pack();
                 world.preload(spec);
                 world.forces(false)?;
                 world.accelerate(0.0)?;
@@ -165,9 +173,9 @@ impl World {
     }
 
     /// Installs the preloaded springs of `spec.history` on the pairs that touch now
-    /// (a preloaded pair that does not touch is dropped, as history always is).
+    /// (a preloaded pair that does not touch is dropped, as history always is), on the
+    /// packed grains.
     fn preload(&mut self, spec: &SceneSpec) {
-        self.pack();
         let mut k = 0;
         for h in &spec.history {
             while k < self.pairs.len() && self.pairs[k].key() < (h.i, h.j) {
@@ -221,11 +229,18 @@ impl World {
         }
     }
 
-    /// Evaluates every candidate pair and sums the forces onto each grain in pair
-    /// order.
-    fn forces(&mut self, advance: bool) -> Result<(), DeemError> {
-        self.pack();
+    /// Whether the pairs are evaluated in parallel, their forces then summed per grain
+    /// by the kick (`Forces::Gather`); serially they are summed in the pair loop.
+    fn gathers(&self) -> bool {
         let n = self.particles.len();
+        self.exec.chunk(n, n).is_some()
+    }
+
+    /// Evaluates every candidate pair on the packed grains (`pack`, or the drift) and,
+    /// serially, sums the forces onto each grain in pair order.
+    fn forces(&mut self, advance: bool) -> Result<(), DeemError> {
+        let n = self.particles.len();
+        let gathers = self.gathers();
         // The sums are taken out of the grains while the pairs read the grains.
         let mut force = std::mem::take(&mut self.particles.force);
         let mut torque = std::mem::take(&mut self.particles.torque);
@@ -241,9 +256,9 @@ impl World {
             dt: self.dt,
             advance,
         };
-        let contained = if self.exec.chunk(n, n).is_none() {
+        let contained = if !gathers {
             // Serially each pair's force is added as soon as it is computed (one pass
-            // over the pairs), the same terms in the same order as the gather below.
+            // over the pairs), the same terms in the same order as `Forces::Gather`.
             force.fill(Vector::zeros());
             torque.fill(0.0);
             let mut first = None;
@@ -264,7 +279,10 @@ impl World {
             }
             first
         } else {
-            let contained = chunked!(
+            if self.incidence.is_stale() {
+                self.incidence.build(&self.pairs, n);
+            }
+            chunked!(
                 self.exec,
                 n,
                 (self.pairs, self.chords),
@@ -278,24 +296,7 @@ impl World {
                     first
                 },
                 |a: Option<usize>, b| a.or(b)
-            );
-            if self.incidence.is_stale() {
-                self.incidence.build(&self.pairs, n);
-            }
-            let (slots, incidence, position) = (&self.pairs, &self.incidence, &p.position);
-            chunked!(
-                self.exec,
-                n,
-                (force, torque),
-                |base, force: Vector, torque: Real| {
-                    for k in 0..force.len() {
-                        let g = base + k;
-                        (force[k], torque[k]) = incidence.sum(slots, g, position[g]);
-                    }
-                },
-                |_, _| ()
-            );
-            contained
+            )
         };
         self.particles.force = force;
         self.particles.torque = torque;
@@ -313,16 +314,20 @@ impl World {
         }
     }
 
-    /// Packs the grains for the pair loop (`pairs::Grain`).
+    /// Packs the grains for the pair loop (`pairs::Grain`) outside a step (a step's
+    /// drift packs them).
     fn pack(&mut self) {
         let p = &self.particles;
         let half = 0.5 * self.dt;
-        self.grains.resize(p.len(), Grain::default());
         chunked!(
             self.exec,
             p.len(),
             (self.grains),
-            |base, grains: Grain| Grain::pack(grains, p, base, half),
+            |base, grains: Grain| Grain::pack(
+                grains,
+                &GrainArrays::of(p, base, grains.len()),
+                half
+            ),
             |_, _| ()
         )
     }
@@ -331,7 +336,12 @@ impl World {
     /// (the final half kick of a step, or 0 at the start of a simulation).
     fn accelerate(&mut self, dt: Real) -> Result<(), DeemError> {
         let field = self.gravity - self.excitation.acceleration(self.time);
-        match integrate::kick(&mut self.particles, dt, field, &self.exec) {
+        let forces = if self.gathers() {
+            Forces::Gather(&self.pairs, &self.incidence)
+        } else {
+            Forces::Summed
+        };
+        match integrate::kick(&mut self.particles, forces, dt, field, &self.exec) {
             None => Ok(()),
             Some(particle) => Err(DeemError::NonFinite {
                 step: self.step,
@@ -350,7 +360,8 @@ impl World {
     fn advance(&mut self) -> Result<(), DeemError> {
         // The grid is built for these grains since `World::new`.
         let (since, limit) = (self.grid.built_at(), self.grid.limit());
-        let moved = integrate::drift(&mut self.particles, self.dt, &self.exec, since, limit);
+        let (p, grains) = (&mut self.particles, &mut self.grains);
+        let moved = integrate::drift(p, grains, self.dt, &self.exec, (since, limit));
         self.step += 1;
         self.time = self.origin.0 + (self.step - self.origin.1) as Real * self.dt;
         if moved {

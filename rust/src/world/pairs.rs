@@ -117,16 +117,55 @@ pub struct Grain {
     pub disk: bool,
 }
 
+/// The arrays of a run of grains that [`Grain::pack`] reads, all of one length (whole
+/// arrays of `Particles`, or the chunk of them a drift has just updated).
+#[derive(Debug, Clone, Copy)]
+pub struct GrainArrays<'a> {
+    /// Centers [m].
+    pub position: &'a [Vector],
+    /// Half-step velocities [m/s].
+    pub velocity: &'a [Vector],
+    /// Half-step angular velocities [rad/s].
+    pub omega: &'a [Real],
+    /// Accelerations at the start of the step [m/s^2].
+    pub acceleration: &'a [Vector],
+    /// Angular accelerations at the start of the step [rad/s^2].
+    pub angular_acceleration: &'a [Real],
+    /// Semi-axes [m].
+    pub semi_axes: &'a [[Real; 2]],
+    /// Rows of the materials table.
+    pub material: &'a [u32],
+    /// Disk or ellipse.
+    pub shape: &'a [ShapeKind],
+}
+
+impl<'a> GrainArrays<'a> {
+    /// Grains `base..base + len` of `p`.
+    pub fn of(p: &'a Particles, base: usize, len: usize) -> Self {
+        let r = base..base + len;
+        GrainArrays {
+            position: &p.position[r.clone()],
+            velocity: &p.velocity[r.clone()],
+            omega: &p.omega[r.clone()],
+            acceleration: &p.acceleration[r.clone()],
+            angular_acceleration: &p.angular_acceleration[r.clone()],
+            semi_axes: &p.semi_axes[r.clone()],
+            material: &p.material[r.clone()],
+            shape: &p.shape[r],
+        }
+    }
+}
+
 impl Grain {
-    /// Packs grains `base..base + grains.len()` of `p` into `grains`, with `half` half
-    /// the time step.
-    pub fn pack(grains: &mut [Grain], p: &Particles, base: usize, half: Real) {
-        let r = base..base + grains.len();
-        let (position, velocity) = (&p.position[r.clone()], &p.velocity[r.clone()]);
-        let (omega, acceleration) = (&p.omega[r.clone()], &p.acceleration[r.clone()]);
-        let alpha = &p.angular_acceleration[r.clone()];
-        let (semi_axes, material) = (&p.semi_axes[r.clone()], &p.material[r.clone()]);
-        let shape = &p.shape[r];
+    /// Packs the grains of `a` into `grains` (of the same length), with `half` half the
+    /// time step.
+    #[inline]
+    pub fn pack(grains: &mut [Grain], a: &GrainArrays, half: Real) {
+        let len = grains.len();
+        let (position, velocity, omega) = (&a.position[..len], &a.velocity[..len], &a.omega[..len]);
+        let (acceleration, alpha) = (&a.acceleration[..len], &a.angular_acceleration[..len]);
+        let (semi_axes, material, shape) =
+            (&a.semi_axes[..len], &a.material[..len], &a.shape[..len]);
         for (k, g) in grains.iter_mut().enumerate() {
             *g = Grain {
                 position: position[k],

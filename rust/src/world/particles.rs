@@ -32,9 +32,10 @@ pub struct Particles {
     pub acceleration: Vec<Vector>,
     /// Angular accelerations [rad/s^2].
     pub angular_acceleration: Vec<Real>,
-    /// Contact force sums [N] (scratch of the step).
+    /// Contact force sums [N] (scratch of a serial step; a parallel step sums each
+    /// grain's forces in its kick, `integrate::Forces::Gather`, and leaves these be).
     pub force: Vec<Vector>,
-    /// Contact torque sums [N m] (scratch of the step).
+    /// Contact torque sums [N m] (scratch of a serial step, as `force`).
     pub torque: Vec<Real>,
     /// Mass [kg]: areal density times area.
     pub mass: Vec<Real>,
