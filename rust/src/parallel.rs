@@ -10,7 +10,20 @@ use crate::error::DeemError;
 /// Scenes with less work per step than this step serially even with a pool: below it
 /// waking the threads for the step's loops costs more than the work they share. The
 /// work is counted in disks, an ellipse weighing [`ELLIPSE_WORK`] disks
-/// ([`crossover`]). MEASURED-CROSSOVER
+/// ([`crossover`]).
+///
+/// Measured with the parallel path forced at every size (`benches/step.rs`, 2-core VM,
+/// idle, 12 Dec 2026, five parallel loops a step), 2 threads against 1: ellipse piles
+/// 1.05x at 500 grains and 1.33x at 1,000 and 2,000; disk piles 0.8-1.1x from 500 to
+/// 2,000 and 1.34x at 5,000. In disks of work both reach about 1.05x near 2,000 and
+/// 1.33x near 4,000-5,000, hence the weight and this value. Since then (12 Dec 2026,
+/// three loops a step) callgrind counts, for a 500-ellipse pile, 1.04x the serial
+/// step's instructions on the parallel path (the per-grain gather) and no serial part
+/// but a rebuild's (one in ~2,000 steps): two threads can reach ~1.9x. Model A (500
+/// ellipses) took 1.09x the serial CPU time on 2 threads (520 against 477 ns per
+/// particle-step, medians of 4, load 6-7); its wall-clock speed-up, and whether 2,000
+/// should move, want the idle machine (both cores were busy, and the hypervisor
+/// steals ~10 % of each vCPU, which stalls every loop's join).
 pub const CROSSOVER: usize = 2000;
 
 /// What an ellipse weighs against a disk in the work of a step: an ellipse pair that
