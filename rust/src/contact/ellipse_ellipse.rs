@@ -3,20 +3,22 @@
 //!
 //! Frame: origin at `p`'s center, `p`'s body axes scaled by `(a, b)`, so that `p` is
 //! the unit circle and `q` is `|L x - w| = 1` (`L` maps this frame to `q`'s scaled body
-//! frame, `w` is `q`'s center there). Every quantity is a ratio of lengths, so the
-//! method is scale invariant, and subtracting the centers first keeps the digits of
-//! pairs far from the origin. The unit circle is parametrised rationally around the
-//! point facing `q`, `X(t) = ((1 - t^2) u0 + 2 t perp(u0)) / (1 + t^2)`, so the
-//! crossings are the real roots of the quartic
-//! `P(t) = (1 + t^2)^2 (|L X(t) - w|^2 - 1) = |V(t)|^2 - (1 + t^2)^2`, with the vector
-//! quadratic `V(t) = v0 + v1 t + v2 t^2 = L U(t) - (1 + t^2) w`. Its scalar
+//! frame, `w` is `q`'s center there). The crossings' parameters are ratios of lengths
+//! (every test on the quartic below is homogeneous in it), so the method is scale
+//! invariant, and subtracting the centers first keeps the digits of pairs far from the
+//! origin. The unit circle is parametrised rationally around the point facing `q`,
+//! `X(t) = U(t) / (rho (1 + t^2))` with `U(t) = (1 - t^2) u0 + 2 t perp(u0)`, where the
+//! base vector `u0` is left unnormalised (`rho = |u0|`), so that no division precedes
+//! the quartic. The crossings are the real roots of the quartic
+//! `P(t) = rho^2 (1 + t^2)^2 (|L X(t) - w|^2 - 1) = |V(t)|^2 - rho^2 (1 + t^2)^2`, with
+//! the vector quadratic `V(t) = v0 + v1 t + v2 t^2 = L U(t) - rho (1 + t^2) w`. Its scalar
 //! coefficients only locate the roots (and shape Halley's steps through the second and
 //! third derivatives); every value and slope used to decide or polish a root is
 //! computed from `V(t)`, which keeps the squares unexpanded: expanding them cancels
 //! terms of size `|w|^2` (up to `(S/L)^2` for elongated pairs) and is where textbook
 //! solvers on the coefficients lose their digits.
 
-use super::quartic::{halley_pair, model_guesses, pair_guesses, quartic_real_roots};
+use super::quartic::{halley_pair, pade_guesses, pair_guesses, quartic_real_roots};
 use super::{Contact, Proximity};
 use crate::math::{perp, Real, Vector};
 use crate::shape::{Disk, Ellipse};
@@ -60,8 +62,10 @@ impl Offset {
 struct Frame {
     /// `q`'s center in `q`'s scaled body frame, relative to `p`'s center.
     w: Vector,
-    /// Base point of the parametrisation (`t = 0`), on the unit circle.
+    /// Base vector of the parametrisation: `X(0) = u0 / rho`.
     u0: Vector,
+    /// `|u0|`.
+    rho: Real,
     /// Coefficients of `V(t) = v0 + v1 t + v2 t^2`.
     v: [Vector; 3],
 }
@@ -84,19 +88,20 @@ impl Frame {
         ];
         let w = Vector::new(o.dq.x * ia, o.dq.y * ib);
         // Base point: p's support point along the center line (outward normal along
-        // d), in the scaled frame (a (d.e1), b (d.e2)) normalised.
+        // d), in the scaled frame the direction of (a (d.e1), b (d.e2)).
         let dn = Vector::new(p.a * o.dp.x, p.b * o.dp.y);
         let dn_len2 = dn.norm_squared();
-        let u0 = if dn_len2 > 0.0 {
-            dn * (1.0 / dn_len2.sqrt())
+        let (u0, rho) = if dn_len2 > 0.0 {
+            (dn, dn_len2.sqrt())
         } else {
-            Vector::new(1.0, 0.0)
+            (Vector::new(1.0, 0.0), 1.0)
         };
-        let mut frame = Frame::with_base(l, w, u0);
+        let mut frame = Frame::with_base(l, w, u0, rho);
         let mut c = frame.quartic();
-        if c[4] < 0.1 {
+        // X(inf) well outside q: |L X(inf) - w|^2 - 1 = c4 / rho^2 >= 0.1.
+        if c[4] < 0.1 * rho * rho {
             for u0 in [perp(frame.u0), -perp(frame.u0)] {
-                let trial = Frame::with_base(l, w, u0);
+                let trial = Frame::with_base(l, w, u0, rho);
                 let ct = trial.quartic();
                 if ct[4] > c[4] {
                     frame = trial;
@@ -107,35 +112,43 @@ impl Frame {
         (frame, c)
     }
 
-    /// The frame for base point `u0`.
+    /// The frame for base vector `u0` of length `rho`.
     #[inline]
-    fn with_base(l: [[Real; 2]; 2], w: Vector, u0: Vector) -> Frame {
+    fn with_base(l: [[Real; 2]; 2], w: Vector, u0: Vector, rho: Real) -> Frame {
         let apply =
             |x: Vector| Vector::new(l[0][0] * x.x + l[0][1] * x.y, l[1][0] * x.x + l[1][1] * x.y);
-        // U(t) = (1 - t^2) u0 + 2 t perp(u0), so V = (L u0 - w) + 2 L perp(u0) t - (L u0 + w) t^2.
+        // V = (L u0 - rho w) + 2 L perp(u0) t - (L u0 + rho w) t^2.
         let lu = apply(u0);
+        let rw = w * rho;
         Frame {
             w,
             u0,
-            v: [lu - w, apply(perp(u0)) * 2.0, -lu - w],
+            rho,
+            v: [lu - rw, apply(perp(u0)) * 2.0, -lu - rw],
         }
     }
 
     /// The point `X(t)` on the unit circle.
     #[inline]
     fn circle(&self, t: Real) -> Vector {
-        let s = 1.0 / (1.0 + t * t);
+        let s = 1.0 / (self.rho * (1.0 + t * t));
         (self.u0 * (1.0 - t * t) + perp(self.u0) * (2.0 * t)) * s
     }
 
-    /// `P(t)` and `P'(t)` from `V(t)` (see the module doc).
+    /// `P(t)` and `P'(t) / 2` from `V(t)` (see the module doc).
     #[inline]
     fn eval(&self, t: Real) -> (Real, Real) {
         let [v0, v1, v2] = self.v;
-        let v = v0 + (v1 + v2 * t) * t;
+        // NOTE: v0 + v1 t and v2 t^2 side by side (not Horner's rule), and half the
+        // slope: each shortens the chain of dependent operations of a Halley step.
+        let t2 = t * t;
+        let v = (v0 + v1 * t) + v2 * t2;
         let dv = v1 + v2 * (2.0 * t);
-        let s = 1.0 + t * t;
-        (v.norm_squared() - s * s, 2.0 * v.dot(&dv) - 4.0 * t * s)
+        let s = self.rho + self.rho * t2;
+        (
+            v.norm_squared() - s * s,
+            v.dot(&dv) - (2.0 * self.rho * t) * s,
+        )
     }
 
     /// [`Frame::eval`] at two points, componentwise in lockstep (so that it vectorises).
@@ -148,30 +161,31 @@ impl Frame {
         out
     }
 
-    /// Coefficients (low order first) of `P(t) = |V(t)|^2 - (1 + t^2)^2`.
+    /// Coefficients (low order first) of `P(t) = |V(t)|^2 - rho^2 (1 + t^2)^2`.
     #[inline]
     fn quartic(&self) -> [Real; 5] {
         let [v0, v1, v2] = self.v;
+        let r2 = self.rho * self.rho;
         [
-            v0.norm_squared() - 1.0,
+            v0.norm_squared() - r2,
             2.0 * v0.dot(&v1),
-            v1.norm_squared() + 2.0 * v0.dot(&v2) - 2.0,
+            v1.norm_squared() + 2.0 * v0.dot(&v2) - 2.0 * r2,
             2.0 * v1.dot(&v2),
-            v2.norm_squared() - 1.0,
+            v2.norm_squared() - r2,
         ]
     }
 }
 
 /// `t = tan(psi/2)` of the directions of `x1` and `x2`, points near the circle of
-/// radius `r`, from the base point `u0`, or `None` if one is near the far side
-/// `psi = pi`, where `t` blows up.
+/// radius `r`, from the direction of the base vector `u0`, given `r_u = r |u0|`, or
+/// `None` if one is near the far side `psi = pi`, where `t` blows up.
 #[inline]
-fn parameter_pair(u0: Vector, x1: Vector, x2: Vector, r: Real) -> Option<(Real, Real)> {
-    // tan(psi/2) = sin / (1 + cos), taking |x| = r: only a guess for Halley, and x is
-    // last step's crossing, within a step's motion of the circle. Refuse within
-    // ~25 degrees of the far side. One division for both.
-    let (n1, n2) = (r + x1.dot(&u0), r + x2.dot(&u0));
-    if !(n1 > 0.1 * r && n2 > 0.1 * r) {
+fn parameter_pair(u0: Vector, x1: Vector, x2: Vector, r_u: Real) -> Option<(Real, Real)> {
+    // tan(psi/2) = sin / (1 + cos), taking |x| = r (and both times |x| |u0|): only a
+    // guess for Halley, and x is last step's crossing, within a step's motion of the
+    // circle. Refuse within ~25 degrees of the far side. One division for both.
+    let (n1, n2) = (r_u + x1.dot(&u0), r_u + x2.dot(&u0));
+    if !(n1 > 0.1 * r_u && n2 > 0.1 * r_u) {
         return None;
     }
     let inv = 1.0 / (n1 * n2);
@@ -247,19 +261,22 @@ fn chord_method(
     // NOTE: recomputed rather than passed, so that the rejections keep it in registers.
     let o = Offset::new(p, q, d);
     let (frame, c) = Frame::new(p, q, &o);
-    // Fast path: Halley from last step's crossings, else from the quadratic model of
-    // the quartic at the base point, else at its minimum near the base point; taken
-    // only when it provably found the only two crossings.
+    // Fast path: Halley from last step's crossings, else from the Padé approximant of
+    // the quartic at the base point, else from its quadratic model at its minimum near
+    // the base point; taken only when it provably found the only two crossings.
     let from =
         |guess: Option<(Real, Real)>| guess.and_then(|(a, b)| two_crossings(&frame, &c, a, b));
     let fast = warm
         .and_then(|pts| from(warm_guesses(p, &frame, pts)))
-        .or_else(|| from(model_guesses(&c)))
+        .or_else(|| from(pade_guesses(&c)))
         .or_else(|| from(pair_guesses(&c)));
     let (t1, t2, crossings) = match fast {
         Some((t1, t2)) => (t1, t2, 2),
         None => {
-            let (roots, n) = quartic_real_roots(&c, &|t| frame.eval(t));
+            let (roots, n) = quartic_real_roots(&c, &|t| {
+                let (p, half_slope) = frame.eval(t);
+                (p, 2.0 * half_slope)
+            });
             match n {
                 0 => {
                     // No crossing: nested iff one center lies inside the other ellipse.
@@ -281,13 +298,13 @@ fn chord_method(
     };
 
     // The chord in the scaled frame, without cancellation as t1 -> t2: with
-    // k = -(t1 + t2) u0 + (1 - t1 t2) perp(u0) and s = 1 + t^2 (so |k|^2 = s1 s2), the
-    // half chord is (X(t2) - X(t1)) / 2 = (t2 - t1) k / (s1 s2) and the midpoint
-    // (X(t1) + X(t2)) / 2 = -(1 + t1 t2) perp(k) / (s1 s2).
+    // k = -(t1 + t2) u0 + (1 - t1 t2) perp(u0) and s = 1 + t^2 (so |k|^2 = rho^2 s1 s2),
+    // the half chord is (X(t2) - X(t1)) / 2 = (t2 - t1) k / (rho s1 s2) and the midpoint
+    // (X(t1) + X(t2)) / 2 = -(1 + t1 t2) perp(k) / (rho s1 s2).
     let tt = t1 * t2;
     let k = frame.u0 * (-(t1 + t2)) + perp(frame.u0) * (1.0 - tt);
     let s12 = (1.0 + t1 * t1) * (1.0 + t2 * t2);
-    let inv = 1.0 / s12;
+    let inv = 1.0 / (frame.rho * s12);
     let to_world = |x: Vector| p.axis * (p.a * x.x) + perp(p.axis) * (p.b * x.y);
     let wk = to_world(k);
     let mid = to_world(perp(k)) * (-(1.0 + tt) * inv);
@@ -301,11 +318,11 @@ fn chord_method(
         side = -side;
     }
     // The supports of g are |g| times those of the normal: in p's body frame g is
-    // perp(diag(a, b) k), so h_p(g) = a b |k|; h_q(g) from q's body frame. Then one
-    // reciprocal normalises the normal and the overlap, and the three square roots
-    // are independent.
+    // perp(diag(a, b) k), so h_p(g) = a b |k| = a b rho sqrt(s1 s2); h_q(g) from q's
+    // body frame. Then one reciprocal normalises the normal and the overlap, and the
+    // three square roots are independent.
     let inv_len = 1.0 / g.norm();
-    let hp = p.a * p.b * s12.sqrt();
+    let hp = p.a * p.b * frame.rho * s12.sqrt();
     let overlap = (hp + q.support(g) - side) * inv_len;
     let normal = g * inv_len;
     // With two crossings P < 0 between them exactly when the far point is outside q
@@ -330,7 +347,7 @@ fn warm_guesses(p: &Ellipse, frame: &Frame, pts: &[Vector; 2]) -> Option<(Real, 
         let local = x - p.center;
         Vector::new(p.b * local.dot(&p.axis), p.a * local.dot(&perp(p.axis)))
     };
-    parameter_pair(frame.u0, scaled(pts[0]), scaled(pts[1]), ab)
+    parameter_pair(frame.u0, scaled(pts[0]), scaled(pts[1]), ab * frame.rho)
 }
 
 /// The two crossings near the guesses `ta`, `tb`, by Halley's method on `P` evaluated
