@@ -286,16 +286,18 @@ pub fn evaluate(slot: &mut PairSlot, history: &mut ChordHistory, cx: &PairContex
     let gi = &cx.grains[i];
     if j < n {
         let gj = &cx.grains[j];
-        let proximity = match closed_form_grains(gi, gj) {
-            Some(proximity) => return respond(slot, proximity, gi, Some(gj), gj.material, cx),
-            None => solved(slot, history, p, cx.walls, cx.method),
-        };
+        if let Some(proximity) = closed_form_grains(gi, gj) {
+            return respond(slot, proximity, gi, Some(gj), gj.material, cx);
+        }
+        let proximity = solved(slot, history, p, cx.walls, cx.method);
         respond(slot, proximity, gi, Some(gj), gj.material, cx)
     } else {
-        let w = j - n;
-        let proximity = closed_form_wall(gi, &cx.walls[w])
-            .unwrap_or_else(|| solved(slot, history, p, cx.walls, cx.method));
-        respond(slot, proximity, gi, None, cx.wall_material[w], cx)
+        let (wall, m_j) = (&cx.walls[j - n], cx.wall_material[j - n]);
+        if let Some(proximity) = closed_form_wall(gi, wall) {
+            return respond(slot, proximity, gi, None, m_j, cx);
+        }
+        let proximity = solved(slot, history, p, cx.walls, cx.method);
+        respond(slot, proximity, gi, None, m_j, cx)
     }
 }
 
