@@ -1,6 +1,7 @@
 //! Disk–disk contact in closed form.
 
 use super::{Contact, Proximity};
+use crate::math::Real;
 use crate::shape::Disk;
 
 /// Contact of disks `p` and `q`: `overlap = r_p + r_q - |c_q - c_p|`, normal along
@@ -8,26 +9,36 @@ use crate::shape::Disk;
 /// is what the ellipse chord method gives as both aspect ratios go to 1.
 #[inline]
 pub fn disk_disk(p: &Disk, q: &Disk) -> Proximity {
+    disk_disk_levers(p, q).0
+}
+
+/// [`disk_disk`] with the lever arms of the contact point: its signed distances along
+/// the normal from `p`'s and from `q`'s center, `[x, x - |c_q - c_p|]` (zero unless
+/// the disks touch). The point lies on the center line, so a rotation of either disk
+/// moves it along the tangent only, at its lever arm times the angular velocity.
+#[inline]
+pub fn disk_disk_levers(p: &Disk, q: &Disk) -> (Proximity, [Real; 2]) {
     let d = q.center - p.center;
     let dist2 = d.norm_squared();
     let reach = p.r + q.r;
     if dist2 >= reach * reach {
-        return Proximity::Separated;
+        return (Proximity::Separated, [0.0; 2]);
     }
     let dist = dist2.sqrt();
     // `min`/`max` by one comparison (the radii are never NaN; `f64::min` pays for NaN).
     let (small, large) = if p.r < q.r { (p.r, q.r) } else { (q.r, p.r) };
     if dist + small <= large {
-        return Proximity::Contained;
+        return (Proximity::Contained, [0.0; 2]);
     }
     let normal = d / dist;
     // Distance from p's center to the radical line, (dist^2 + r_p^2 - r_q^2) / (2 dist).
     let x = 0.5 * (dist + (p.r - q.r) * (p.r + q.r) / dist);
-    Proximity::Touching(Contact {
+    let contact = Contact {
         overlap: reach - dist,
         normal,
         point: p.center + normal * x,
-    })
+    };
+    (Proximity::Touching(contact), [x, x - dist])
 }
 
 #[cfg(test)]

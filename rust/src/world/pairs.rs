@@ -8,7 +8,8 @@
 use super::particles::Particles;
 use super::spec::ShapeKind;
 use crate::contact::{
-    disk_disk, disk_wall, shape_contact_by, Contact, ContactMethod, Proximity, Shape, Warm,
+    disk_disk, disk_disk_levers, disk_wall, shape_contact_by, Contact, ContactMethod, Proximity,
+    Shape, Warm,
 };
 use crate::law::LinearDashpot;
 use crate::math::{cross, perp, Real, Vector};
@@ -286,18 +287,19 @@ pub fn evaluate(slot: &mut PairSlot, history: &mut ChordHistory, cx: &PairContex
     let gi = &cx.grains[i];
     if j < n {
         let gj = &cx.grains[j];
-        if let Some(proximity) = closed_form_grains(gi, gj) {
-            return respond(slot, proximity, gi, Some(gj), gj.material, cx);
+        if gi.disk && gj.disk {
+            let (proximity, levers) = disk_disk_levers(&gi.disk(), &gj.disk());
+            return respond(slot, proximity, Some(levers), gi, Some(gj), gj.material, cx);
         }
         let proximity = solved(slot, history, p, cx.walls, cx.method);
-        respond(slot, proximity, gi, Some(gj), gj.material, cx)
+        respond(slot, proximity, None, gi, Some(gj), gj.material, cx)
     } else {
         let (wall, m_j) = (&cx.walls[j - n], cx.wall_material[j - n]);
         if let Some(proximity) = closed_form_wall(gi, wall) {
-            return respond(slot, proximity, gi, None, m_j, cx);
+            return respond(slot, proximity, None, gi, None, m_j, cx);
         }
         let proximity = solved(slot, history, p, cx.walls, cx.method);
-        respond(slot, proximity, gi, None, m_j, cx)
+        respond(slot, proximity, None, gi, None, m_j, cx)
     }
 }
 
@@ -336,11 +338,13 @@ pub fn evaluate_all(
 }
 
 /// The law's response to the pair's `proximity` (see [`evaluate`]): `gj` is the second
-/// grain, `None` for a wall, and `m_j` the second side's material.
+/// grain, `None` for a wall, and `m_j` the second side's material; `levers` are the
+/// lever arms of a disk pair (`disk_disk_levers`).
 #[inline(always)]
 fn respond(
     slot: &mut PairSlot,
     proximity: Proximity,
+    levers: Option<[Real; 2]>,
     gi: &Grain,
     gj: Option<&Grain>,
     m_j: u32,
@@ -364,11 +368,23 @@ fn respond(
     let law = &cx.laws[gi.material as usize * cx.materials + m_j as usize];
     let (dt, half) = (cx.dt, 0.5 * cx.dt);
 
-    let vrel = match gj {
-        Some(gj) => gj.predicted_at(c.point) - gi.predicted_at(c.point),
-        None => -gi.predicted_at(c.point),
-    };
     let t = perp(c.normal);
+    // The relative velocity at the contact point, along the normal and the tangent.
+    let (rate_n, rate_t) = match (gj, levers) {
+        // Two disks: their rotations move the point along the tangent only.
+        (Some(gj), Some([l_i, l_j])) => {
+            let v = gj.predicted - gi.predicted;
+            let spin = l_j * gj.predicted_omega - l_i * gi.predicted_omega;
+            (v.dot(&c.normal), v.dot(&t) + spin)
+        }
+        _ => {
+            let v = match gj {
+                Some(gj) => gj.predicted_at(c.point) - gi.predicted_at(c.point),
+                None => -gi.predicted_at(c.point),
+            };
+            (v.dot(&c.normal), v.dot(&t))
+        }
+    };
     let slip = if cx.advance && slot.touching {
         let x = 0.5 * (slot.point + c.point);
         let sum = slot.normal + c.normal;
@@ -384,13 +400,7 @@ fn respond(
     if !slot.touching {
         slot.spring = 0.0;
     }
-    let f = law.force(
-        c.overlap,
-        -vrel.dot(&c.normal),
-        slip,
-        vrel.dot(&t),
-        &mut slot.spring,
-    );
+    let f = law.force(c.overlap, -rate_n, slip, rate_t, &mut slot.spring);
     slot.force = c.normal * f.normal + t * f.tangential;
     slot.normal = c.normal;
     slot.point = c.point;
