@@ -16,19 +16,14 @@ use crate::error::DeemError;
 /// idle, 12 Dec 2026, five parallel loops a step), 2 threads against 1: ellipse piles
 /// 1.05x at 500 grains and 1.33x at 1,000 and 2,000; disk piles 0.8-1.1x from 500 to
 /// 2,000 and 1.34x at 5,000. In disks of work both reach about 1.05x near 2,000 and
-/// 1.33x near 4,000-5,000, hence the weight and this value. Since then (12 Dec 2026,
-/// three loops a step) callgrind counts, for a 500-ellipse pile, 1.04x the serial
-/// step's instructions on the parallel path (the per-grain gather) and no serial part
-/// but a rebuild's (one in ~2,000 steps): two threads can reach ~1.9x. Model A (500
-/// ellipses) took 1.09x the serial CPU time on 2 threads (520 against 477 ns per
-/// particle-step, medians of 4, load 6-7); its wall-clock speed-up, and whether 2,000
-/// should move, want the idle machine (both cores were busy, and the hypervisor
-/// steals ~10 % of each vCPU, which stalls every loop's join).
+/// 1.33x near 4,000-5,000, hence the weight and this value. With three loops a step
+/// (idle, 12 Dec 2026, 11:14-11:37 UTC): 500 ellipses 1.49x (the bench's pile, 433 →
+/// 291 ns per particle-step) and model A 1.49x (491 → 330 ns), 5,000 disks 1.60x.
 pub const CROSSOVER: usize = 2000;
 
 /// What an ellipse weighs against a disk in the work of a step: an ellipse pair that
-/// touches costs about 14x a disk pair (130 against 9 ns, README "Speed"), but a pile's
-/// step, its grain loops and idle pairs included, costs 3.5-4.6x a disk pile's.
+/// touches costs about 19x a disk pair (147 against 7.6 ns, README "Speed"), but a pile's
+/// step, its grain loops and idle pairs included, costs 4.2-4.7x a disk pile's.
 pub const ELLIPSE_WORK: usize = 4;
 
 /// The grain count from which a scene of `disks` disks and `ellipses` ellipses steps in
