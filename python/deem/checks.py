@@ -183,21 +183,21 @@ def _stability(grains: _Grains) -> tuple[float, float, int, float]:
 
     Damping lowers the limit to ``2/omega (sqrt(1 + 4 zeta^2) - 2 zeta)``: deem's
     dashpots read the predicted end-of-step velocity ``v(t) + dt a(t)`` (which keeps the
-    step second order, `deem._core` pairs), and for ``x'' = -omega^2 x - 2 zeta omega x'``
-    that velocity Verlet's characteristic polynomial
-    ``r^3 + (w^2 + 3 w zeta - 2) r^2 + (1 - 4 w zeta) r + w zeta`` (``w = omega dt``)
-    has its root ``r = -1`` at ``w^2 + 8 w zeta = 4``. Central differences with the
-    lagged velocity allow ``2/omega (sqrt(1 + zeta^2) - zeta)`` (Belytschko, Liu & Moran,
-    Nonlinear Finite Elements, 2000, section 6.3): the predicted velocity doubles
-    damping's effect on the limit, and an over-damped mode needs ``2 zeta omega dt < 1``
-    where central differences allow 2. Such a mode does not blow up: the Coulomb cap
-    bounds the tangential forces, and the grains jitter and spin instead, so a pile never
-    comes to rest (rust/tests/stability.rs measures the limit). ``zeta`` is the larger of
-    the normal and tangential
-    dashpots' ratios at the single-contact frequency ``sqrt(lambda_1 + lambda_2)``, not at
-    the packing's. Measured (docs/robustness.md): a clamped disk's limit is this to 3 %
-    for damping ratios 0 to 3; the step bench's tile and model A jitter beyond it and
-    stay at rest below it (model A: 1.06 of it at rest, 2.1 of it jittering). Blow-up
+    step second order; rust/src/world/pairs.rs), and for the damped oscillator
+    ``x'' = -omega^2 x - 2 zeta omega x'`` that velocity Verlet's characteristic
+    polynomial ``r^3 + (w^2 + 3 w zeta - 2) r^2 + (1 - 4 w zeta) r + w zeta``
+    (``w = omega dt``) has its root ``r = -1`` at ``w^2 + 8 w zeta = 4``. Central
+    differences with the lagged velocity allow ``2/omega (sqrt(1 + zeta^2) - zeta)``
+    (Belytschko, Liu & Moran, Nonlinear Finite Elements, 2000, section 6.3): the
+    predicted velocity doubles damping's effect on the limit, and an over-damped mode
+    needs ``2 zeta omega dt < 1`` where central differences allow 2. Such a mode does not
+    blow up: the Coulomb cap bounds the tangential forces, and the grains jitter and spin
+    instead, so a pile never comes to rest (rust/tests/stability.rs measures the limit).
+    ``zeta`` is the larger of the normal and tangential dashpots' ratios at the
+    single-contact frequency ``sqrt(lambda_1 + lambda_2)``, not at the packing's.
+    Measured (docs/robustness.md): a clamped disk's limit is this to 3 % for damping
+    ratios 0 to 3; the step bench's tile and model A jitter beyond it and stay at rest
+    below it (model A: 1.03 of it at rest, 2.07 of it jittering). Blow-up
     (benchmarks/stability.py, with the earlier factor) comes later, at 0.82 to 5.6 times
     the estimate: below 1 only for undamped grains bouncing on a floor (the integration
     error at a contact's entry pumps energy in). So the check warns beyond this damped
