@@ -14,7 +14,7 @@ This script shows it where a user meets it, on piles left alone without shaking:
 Each is then run for ``--time`` seconds without shaking; the table gives the damped
 estimate, the kinetic energy at the end and the grains still moving faster than 1 cm/s.
 
-    nice -n 10 .venv/bin/python benchmarks/rest.py --out out/rest    # ~3 min
+    nice -n 10 .venv/bin/python benchmarks/rest.py --out out/rest    # ~30 s
 """
 
 from __future__ import annotations

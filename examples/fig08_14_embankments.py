@@ -19,11 +19,11 @@ size and shape distributions chosen where Figs. 9-11 are not in the text, and
   `DURATION` = 4 s, up to 7.9 m/s^2, past every threshold found;
 - frequencies 2, 5 and 10 Hz, and 0: a quasi-static push instead, the base acceleration
   ramped up linearly at the same rate in +x (`ramp`), loading the left face only;
-- time step `DT`: 5e-5 s for both models, not the builders' 2e-6 s (A) and 5e-6 s (B),
+- time step `DT`: 5e-5 s for both models, not the builders' 5e-6 s (seed 0),
   a tenth of the check's damped critical step: docs/paper.md shows that from 5e-5 s
   down to 1e-5 s the measures below change no more than a chaotic pile's run-to-run
-  scatter (and that model A stays at rest at 5e-5 s, 1.03 of its damped step), and
-  model A runs 25 times faster than at its builder's step.
+  scatter (and that model A stays at rest at 5e-5 s, 0.99 of its damped step), and
+  model A runs ten times faster than at its builder's step.
 
 Thresholds of a run (`thresholds`): the surface onset (`deem.measure.onset` over the
 `deem.measure.surface_grains`: the period-mean displacement past a tenth and a half of

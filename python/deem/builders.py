@@ -861,11 +861,11 @@ def model_a(seed: int = 0, **options: object) -> Scene:
     why not the printed one). ``options`` go to `embankment` (e.g. ``material``).
 
     About 1100 grains are deposited and trimmed to 500 (about 65 of them the bonded
-    base); the build takes 10-13 s for seeds 0, 1 and 3 (12 Dec 2026, load 3), so build
+    base); the build takes 14-16 s for seeds 0 and 1 (12 Dec 2026, idle machine), so build
     it once and `Scene.save` it. Some seeds hold a slowly decaying rocking pair of
     grains, which the kinetic damping of `settle` stops (seeds 1 and 3). Its time step is
-    `resolved_time_step`, 2e-6 s for seed 0 (a tenth of the damped critical step,
-    4.83e-5 s, set by an elongated grain in several contacts;
+    `resolved_time_step`, 5e-6 s for seeds 0 and 1 and 2e-6 s for seed 3 (a tenth of the
+    damped critical step, 4.4e-5 .. 5.2e-5 s, set by an elongated grain in several contacts;
     `deem.checks.critical_time_step`). ``scene.check()`` finds no error; it warns that a
     few force-chain contacts start at several times the mean static overlap (about
     0.1 mm against a mean of 0.05 mm): they carry their share of the weight, held by

@@ -197,7 +197,7 @@ def _stability(grains: _Grains) -> tuple[float, float, int, float]:
     single-contact frequency ``sqrt(lambda_1 + lambda_2)``, not at the packing's.
     Measured (docs/robustness.md): a clamped disk's limit is this to 3 % for damping
     ratios 0 to 3; the step bench's tile and model A jitter beyond it and stay at rest
-    below it (model A: 1.03 of it at rest, 2.07 of it jittering). Blow-up
+    below it (model A: at rest at 0.99 of it, a burst of jitter at 1.99). Blow-up
     (benchmarks/stability.py, with the earlier factor) comes later, at 0.82 to 5.6 times
     the estimate: below 1 only for undamped grains bouncing on a floor (the integration
     error at a contact's entry pumps energy in). So the check warns beyond this damped
