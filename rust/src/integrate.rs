@@ -106,8 +106,6 @@ pub enum Forces<'a> {
 /// Step 3: accelerations from the contact forces (`forces`) plus the uniform field
 /// `field` (gravity minus the base acceleration), then the second half kick. Returns the
 /// first free grain whose state is no longer finite, if any.
-// `x - x` below is the finiteness test, not a slip (see the comment there).
-#[allow(clippy::eq_op)]
 pub fn kick(
     p: &mut Particles,
     forces: Forces,
@@ -126,47 +124,98 @@ pub fn kick(
         (p.acceleration, p.angular_acceleration, p.velocity, p.omega),
         |base, acceleration: Vector, angular_acceleration: Real, velocity: Vector, omega: Real| {
             let len = velocity.len();
-            let (acceleration, omega) = (&mut acceleration[..len], &mut omega[..len]);
-            let angular_acceleration = &mut angular_acceleration[..len];
-            let (force, torque) = (part(force, base, len), part(torque, base, len));
-            let inverse_mass = part(inverse_mass, base, len);
-            let inverse_inertia = part(inverse_inertia, base, len);
-            let (position, angle) = (part(position, base, len), part(angle, base, len));
-            let bonded = part(bonded, base, len);
-            // `x - x` is 0 for a finite `x` and NaN otherwise, so the sum of these over
-            // the chunk is 0 exactly when every grain is finite (no branch per grain).
-            let (mut check, mut check_angle) = (Vector::zeros(), 0.0);
-            for k in 0..len {
-                if bonded[k] {
-                    continue;
+            let mut chunk = KickChunk {
+                acceleration: &mut acceleration[..len],
+                angular_acceleration: &mut angular_acceleration[..len],
+                velocity,
+                omega: &mut omega[..len],
+                inverse_mass: part(inverse_mass, base, len),
+                inverse_inertia: part(inverse_inertia, base, len),
+                position: part(position, base, len),
+                angle: part(angle, base, len),
+                bonded: part(bonded, base, len),
+            };
+            // One loop for each source of the sums, compiled with the source known.
+            let finite = match forces {
+                Forces::Summed => {
+                    let (force, torque) = (part(force, base, len), part(torque, base, len));
+                    chunk.kick(|k| (force[k], torque[k]), field, half)
                 }
-                let (f, t) = match forces {
-                    Forces::Summed => (force[k], torque[k]),
-                    Forces::Gather(slots, incidence) => incidence.sum(slots, base + k, position[k]),
-                };
-                let a = f * inverse_mass[k] + field;
-                let alpha = t * inverse_inertia[k];
-                acceleration[k] = a;
-                angular_acceleration[k] = alpha;
-                let (v, w) = (velocity[k] + a * half, omega[k] + alpha * half);
-                velocity[k] = v;
-                omega[k] = w;
-                check += (position[k] - position[k]) + (v - v);
-                check_angle += (angle[k] - angle[k]) + (w - w);
-            }
-            if (check.x + check.y + check_angle) == 0.0 {
+                Forces::Gather(slots, incidence) => {
+                    chunk.kick(|k| incidence.sum(slots, base + k), field, half)
+                }
+            };
+            if finite {
                 return None;
             }
-            (0..len)
-                .find(|&k| {
-                    let (x, v) = (position[k], velocity[k]);
-                    let finite = [x.x, x.y, v.x, v.y, angle[k], omega[k]]
-                        .iter()
-                        .all(|c| c.is_finite());
-                    !bonded[k] && !finite
-                })
-                .map(|k| base + k)
+            chunk.first_not_finite().map(|k| base + k)
         },
         |a: Option<usize>, b| a.or(b)
     )
+}
+
+/// The arrays of a chunk of grains that [`kick`] reads and writes, all of one length.
+struct KickChunk<'a> {
+    acceleration: &'a mut [Vector],
+    angular_acceleration: &'a mut [Real],
+    velocity: &'a mut [Vector],
+    omega: &'a mut [Real],
+    inverse_mass: &'a [Real],
+    inverse_inertia: &'a [Real],
+    position: &'a [Vector],
+    angle: &'a [Real],
+    bonded: &'a [bool],
+}
+
+impl KickChunk<'_> {
+    /// Kicks the free grains of the chunk, the contact force and torque on grain `k`
+    /// being `sums(k)`. Returns whether every free grain is finite.
+    // `x - x` below is the finiteness test, not a slip (see the comment there).
+    #[allow(clippy::eq_op)]
+    #[inline(always)]
+    fn kick(&mut self, sums: impl Fn(usize) -> (Vector, Real), field: Vector, half: Real) -> bool {
+        let len = self.velocity.len();
+        let (acceleration, alpha) = (
+            &mut self.acceleration[..len],
+            &mut self.angular_acceleration[..len],
+        );
+        let (velocity, omega) = (&mut self.velocity[..len], &mut self.omega[..len]);
+        let (inverse_mass, inverse_inertia) =
+            (&self.inverse_mass[..len], &self.inverse_inertia[..len]);
+        let (position, angle, bonded) = (
+            &self.position[..len],
+            &self.angle[..len],
+            &self.bonded[..len],
+        );
+        // `x - x` is 0 for a finite `x` and NaN otherwise, so the sum of these over
+        // the chunk is 0 exactly when every grain is finite (no branch per grain).
+        let (mut check, mut check_angle) = (Vector::zeros(), 0.0);
+        for k in 0..len {
+            if bonded[k] {
+                continue;
+            }
+            let (f, t) = sums(k);
+            let a = f * inverse_mass[k] + field;
+            let al = t * inverse_inertia[k];
+            acceleration[k] = a;
+            alpha[k] = al;
+            let (v, w) = (velocity[k] + a * half, omega[k] + al * half);
+            velocity[k] = v;
+            omega[k] = w;
+            check += (position[k] - position[k]) + (v - v);
+            check_angle += (angle[k] - angle[k]) + (w - w);
+        }
+        (check.x + check.y + check_angle) == 0.0
+    }
+
+    /// The first free grain of the chunk whose state is not finite.
+    fn first_not_finite(&self) -> Option<usize> {
+        (0..self.velocity.len()).find(|&k| {
+            let (x, v) = (self.position[k], self.velocity[k]);
+            let finite = [x.x, x.y, v.x, v.y, self.angle[k], self.omega[k]]
+                .iter()
+                .all(|c| c.is_finite());
+            !self.bonded[k] && !finite
+        })
+    }
 }

@@ -29,10 +29,8 @@ fn energy(w: &World) -> f64 {
             - p.mass[k] * w.gravity.dot(&p.position[k]);
     }
     let kn = w.materials[0].normal_stiffness;
-    for s in &w.pairs {
-        if s.touching {
-            e += 0.5 * kn * s.overlap * s.overlap;
-        }
+    for delta in (0..w.pairs.len()).filter_map(|q| w.overlap(q)) {
+        e += 0.5 * kn * delta * delta;
     }
     e
 }
@@ -69,8 +67,8 @@ fn run(
         let now = world.pairs.iter().filter(|s| s.touching).count();
         openings += touching.saturating_sub(now);
         touching = now;
-        for s in &world.pairs {
-            deepest = deepest.max(s.overlap / 0.008);
+        for delta in (0..world.pairs.len()).filter_map(|q| world.overlap(q)) {
+            deepest = deepest.max(delta / 0.008);
         }
     }
     (worst, openings, deepest)

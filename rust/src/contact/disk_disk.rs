@@ -30,9 +30,11 @@ pub fn disk_disk_levers(p: &Disk, q: &Disk) -> (Proximity, [Real; 2]) {
     if dist + small <= large {
         return (Proximity::Contained, [0.0; 2]);
     }
-    let normal = d / dist;
+    // One division for the normal and the point.
+    let inverse = 1.0 / dist;
+    let normal = d * inverse;
     // Distance from p's center to the radical line, (dist^2 + r_p^2 - r_q^2) / (2 dist).
-    let x = 0.5 * (dist + (p.r - q.r) * (p.r + q.r) / dist);
+    let x = 0.5 * (dist + (p.r - q.r) * (p.r + q.r) * inverse);
     let contact = Contact {
         overlap: reach - dist,
         normal,

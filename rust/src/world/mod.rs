@@ -152,6 +152,23 @@ impl World {
         self.grid.skin()
     }
 
+    /// The overlap of pair `q` where the grains are now [m], `None` unless the pair
+    /// touched at the last evaluation: the pair's geometry recomputed (the slots keep
+    /// no overlap), warm-started from that evaluation as it would be (an ellipse
+    /// pair's then agrees with the evaluation's to the solver's tolerance, ~1e-15).
+    pub fn overlap(&self, q: usize) -> Option<Real> {
+        let slot = &self.pairs[q];
+        if !slot.touching {
+            return None;
+        }
+        let (p, grains, walls) = (&self.particles, &self.grains, &self.walls);
+        let mut history = self.chords[q];
+        match pairs::geometry(slot, &mut history, p, grains, walls, self.contact_method) {
+            Proximity::Touching(c) => Some(c.overlap),
+            Proximity::Separated | Proximity::Contained => None,
+        }
+    }
+
     fn rebuild_pairs(&mut self) {
         let p = &self.particles;
         let bodies = Bodies {
@@ -277,8 +294,8 @@ impl World {
                 |base, slots: PairSlot, chords: ChordHistory| {
                     let mut first = None;
                     for (k, (slot, history)) in slots.iter_mut().zip(chords).enumerate() {
-                        if pairs::evaluate(slot, history, &cx) && first.is_none() {
-                            first = Some(base + k);
+                        if pairs::evaluate(slot, history, &cx) {
+                            pairs::contained(&mut first, base + k);
                         }
                     }
                     first

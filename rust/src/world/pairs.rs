@@ -30,8 +30,9 @@ pub struct PairSlot {
     pub point: Vector,
     /// Force on `j` at the contact point [N] (`-force` acts on `i`).
     pub force: Vector,
-    /// Overlap at the last evaluation [m].
-    pub overlap: Real,
+    /// Torques of the contact force about `i`'s and `j`'s centers [N m] (`[1]` is 0
+    /// for a wall), so that summing them onto the grains is additions only.
+    pub torque: [Real; 2],
     /// Whether the pair touched at the last evaluation (the history is live).
     pub touching: bool,
     /// Whether the Coulomb cap held the tangential force at the last evaluation.
@@ -58,7 +59,7 @@ impl PairSlot {
             normal: Vector::zeros(),
             point: Vector::zeros(),
             force: Vector::zeros(),
-            overlap: 0.0,
+            torque: [0.0; 2],
             touching: false,
             sliding: false,
         }
@@ -72,27 +73,15 @@ impl PairSlot {
 
     fn release(&mut self) {
         self.spring = 0.0;
-        self.overlap = 0.0;
         self.touching = false;
         self.sliding = false;
         self.force = Vector::zeros();
+        self.torque = [0.0; 2];
     }
 
     /// The tangential spring as a world-frame force on `i` [N].
     pub fn spring_on_i(&self) -> Vector {
         -perp(self.normal) * self.spring
-    }
-
-    /// Torque of the contact force about `i`'s center `center` [N m].
-    #[inline]
-    pub fn torque_i(&self, center: Vector) -> Real {
-        -cross(self.point - center, self.force)
-    }
-
-    /// Torque of the contact force about `j`'s center `center` [N m].
-    #[inline]
-    pub fn torque_j(&self, center: Vector) -> Real {
-        cross(self.point - center, self.force)
     }
 }
 
@@ -196,12 +185,15 @@ impl Grain {
         self.predicted + perp(x - self.position) * self.predicted_omega
     }
 
-    /// Half-step velocity of the grain's material point at `x` (half-step positions),
-    /// `half` being half the time step.
+    /// The half-step velocity of the grain's material point at `x` (half-step
+    /// positions) dotted with `perp(s)`, `half` being half the time step: with
+    /// `u . perp(s) = cross(s, u)` and `perp(r) . perp(s) = r . s`, the velocity
+    /// `v + omega perp(x - c)` (`c` the half-step center) gives
+    /// `cross(s, v) + omega (x - c) . s`.
     #[inline(always)]
-    fn midstep_at(&self, x: Vector, half: Real) -> Vector {
+    fn midstep_along(&self, x: Vector, s: Vector, half: Real) -> Real {
         let center = self.position - self.velocity * half;
-        self.velocity + perp(x - center) * self.omega
+        cross(s, self.velocity) + self.omega * (x - center).dot(&s)
     }
 }
 
@@ -343,9 +335,9 @@ pub fn evaluate(slot: &mut PairSlot, history: &mut ChordHistory, cx: &PairContex
 }
 
 /// Evaluates every pair in order (`evaluate`) and sums the forces and torques onto
-/// the grains, each touching pair's added as soon as it is computed: the serial step's
-/// one pass over the pairs, the same terms in the same order as [`Incidence::sum`]
-/// gathers them. Returns the first pair found contained, if any.
+/// the grains, each pair's added as soon as it is computed: the serial step's one pass
+/// over the pairs, the same terms in the same order as [`Incidence::sum`] gathers them.
+/// Returns the first pair found contained, if any.
 pub fn evaluate_all(
     slots: &mut [PairSlot],
     chords: &mut [ChordHistory],
@@ -354,26 +346,34 @@ pub fn evaluate_all(
     torque: &mut [Real],
 ) -> Option<usize> {
     let n = cx.particles.len();
-    // Every array cut to `n`, so that one test of an index against `n` covers all.
-    let (force, torque, grains) = (&mut force[..n], &mut torque[..n], &cx.grains[..n]);
+    // Both arrays cut to `n`, so that one test of an index against `n` covers both.
+    let (force, torque) = (&mut force[..n], &mut torque[..n]);
     force.fill(Vector::zeros());
     torque.fill(0.0);
     let mut first = None;
     for (q, (slot, history)) in slots.iter_mut().zip(chords).enumerate() {
-        if evaluate(slot, history, cx) && first.is_none() {
-            first = Some(q);
+        if evaluate(slot, history, cx) {
+            contained(&mut first, q);
         }
         if slot.touching {
             let (i, j) = (slot.i as usize, slot.j as usize);
             force[i] -= slot.force;
-            torque[i] += slot.torque_i(grains[i].position);
+            torque[i] += slot.torque[0];
             if j < n {
                 force[j] += slot.force;
-                torque[j] += slot.torque_j(grains[j].position);
+                torque[j] += slot.torque[1];
             }
         }
     }
     first
+}
+
+/// Records pair `q` as found contained unless an earlier one was (out of the pair
+/// loops' way: it happens at most once, in a step that then fails).
+#[cold]
+#[inline(never)]
+pub fn contained(first: &mut Option<usize>, q: usize) {
+    first.get_or_insert(q);
 }
 
 /// The law's response to the pair's `proximity` (see [`evaluate`]): `gj` is the second
@@ -426,13 +426,13 @@ fn respond(
     };
     let slip = if cx.advance && slot.touching {
         let x = 0.5 * (slot.point + c.point);
+        // The half-step tangent is `perp(sum) / |sum|`: one division, of the rate.
         let sum = slot.normal + c.normal;
-        let t_mid = perp(sum / sum.norm());
-        let v = match gj {
-            Some(gj) => gj.midstep_at(x, half) - gi.midstep_at(x, half),
-            None => -gi.midstep_at(x, half),
+        let rate = match gj {
+            Some(gj) => gj.midstep_along(x, sum, half) - gi.midstep_along(x, sum, half),
+            None => -gi.midstep_along(x, sum, half),
         };
-        dt * v.dot(&t_mid)
+        dt * rate / sum.norm()
     } else {
         0.0
     };
@@ -440,10 +440,20 @@ fn respond(
         slot.spring = 0.0;
     }
     let f = law.force(c.overlap, -rate_n, slip, rate_t, &mut slot.spring);
-    slot.force = c.normal * f.normal + t * f.tangential;
+    let force = c.normal * f.normal + t * f.tangential;
+    slot.torque = match (gj, levers) {
+        // Two disks: the point is on the center line, `point - c = l normal`, so
+        // `cross(point - c, force) = l f_t` (`cross(normal, t) = 1`).
+        (Some(_), Some([l_i, l_j])) => [-l_i * f.tangential, l_j * f.tangential],
+        (Some(gj), _) => [
+            -cross(c.point - gi.position, force),
+            cross(c.point - gj.position, force),
+        ],
+        (None, _) => [-cross(c.point - gi.position, force), 0.0],
+    };
+    slot.force = force;
     slot.normal = c.normal;
     slot.point = c.point;
-    slot.overlap = c.overlap;
     slot.touching = true;
     slot.sliding = f.sliding;
     false
@@ -507,24 +517,23 @@ impl Incidence {
         }
     }
 
-    /// The contact force and torque on grain `k`, centered at `center`, summed over
-    /// its touching pairs in pair order.
+    /// The contact force and torque on grain `k` summed over its pairs in pair order.
+    /// Every pair is added without a test: one that does not touch holds a zero force
+    /// and torques (`PairSlot::release`), and adding a zero leaves the sum bit for bit
+    /// as [`evaluate_all`] has it (a sum that starts at +0 never becomes -0, and
+    /// `x + 0 = x` otherwise).
     #[inline]
-    pub fn sum(&self, slots: &[PairSlot], k: usize, center: Vector) -> (Vector, Real) {
+    pub fn sum(&self, slots: &[PairSlot], k: usize) -> (Vector, Real) {
         let (mut force, mut torque) = (Vector::zeros(), 0.0);
         let columns = self.start[k] as usize..self.start[k + 1] as usize;
         for &q in &self.columns[columns] {
             let s = &slots[q as usize];
-            if s.touching {
-                force += s.force;
-                torque += s.torque_j(center);
-            }
+            force += s.force;
+            torque += s.torque[1];
         }
         for s in &slots[self.rows[k] as usize..self.rows[k + 1] as usize] {
-            if s.touching {
-                force -= s.force;
-                torque += s.torque_i(center);
-            }
+            force -= s.force;
+            torque += s.torque[0];
         }
         (force, torque)
     }
