@@ -1,7 +1,7 @@
 //! Disk–disk contact in closed form.
 
 use super::{Contact, Proximity};
-use crate::math::Real;
+use crate::math::{Real, Vector};
 use crate::shape::Disk;
 
 /// Contact of disks `p` and `q`: `overlap = r_p + r_q - |c_q - c_p|`, normal along
@@ -12,35 +12,51 @@ pub fn disk_disk(p: &Disk, q: &Disk) -> Proximity {
     disk_disk_levers(p, q).0
 }
 
-/// [`disk_disk`] with the lever arms of the contact point: its signed distances along
-/// the normal from `p`'s and from `q`'s center, `[x, x - |c_q - c_p|]` (zero unless
-/// the disks touch). The point lies on the center line, so a rotation of either disk
-/// moves it along the tangent only, at its lever arm times the angular velocity.
+/// What [`disk_disk_levers`] gives besides the contact (zero unless the disks touch).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DiskLevers {
+    /// The lever arms of the contact point: its signed distances along the normal
+    /// from `p`'s and from `q`'s center, `[x, x - dist]`. The point lies on the center
+    /// line, so a rotation of either disk moves it along the tangent only, at its lever
+    /// arm times the angular velocity.
+    pub levers: [Real; 2],
+    /// The center line `c_q - c_p` (`dist` times the normal).
+    pub d: Vector,
+    /// The distance of the centers `|c_q - c_p|`.
+    pub dist: Real,
+}
+
+/// [`disk_disk`] with the lever arms and the center line ([`DiskLevers`]).
 #[inline]
-pub fn disk_disk_levers(p: &Disk, q: &Disk) -> (Proximity, [Real; 2]) {
+pub fn disk_disk_levers(p: &Disk, q: &Disk) -> (Proximity, DiskLevers) {
     let d = q.center - p.center;
     let dist2 = d.norm_squared();
     let reach = p.r + q.r;
     if dist2 >= reach * reach {
-        return (Proximity::Separated, [0.0; 2]);
+        return (Proximity::Separated, DiskLevers::default());
     }
     let dist = dist2.sqrt();
     // `min`/`max` by one comparison (the radii are never NaN; `f64::min` pays for NaN).
     let (small, large) = if p.r < q.r { (p.r, q.r) } else { (q.r, p.r) };
     if dist + small <= large {
-        return (Proximity::Contained, [0.0; 2]);
+        return (Proximity::Contained, DiskLevers::default());
     }
-    // One division for the normal and the point.
-    let inverse = 1.0 / dist;
-    let normal = d * inverse;
-    // Distance from p's center to the radical line, (dist^2 + r_p^2 - r_q^2) / (2 dist).
-    let x = 0.5 * (dist + (p.r - q.r) * (p.r + q.r) * inverse);
+    // The point's distance from p's center to the radical line is
+    // x = (dist^2 + r_p^2 - r_q^2) / (2 dist) = fraction * dist: `fraction` divides by
+    // `dist^2`, not waiting on the square root as the normal's division does.
+    let fraction = 0.5 + 0.5 * (p.r - q.r) * (p.r + q.r) / dist2;
+    let x = fraction * dist;
     let contact = Contact {
         overlap: reach - dist,
-        normal,
-        point: p.center + normal * x,
+        normal: d * (1.0 / dist),
+        point: p.center + d * fraction,
     };
-    (Proximity::Touching(contact), [x, x - dist])
+    let levers = DiskLevers {
+        levers: [x, x - dist],
+        d,
+        dist,
+    };
+    (Proximity::Touching(contact), levers)
 }
 
 #[cfg(test)]

@@ -22,7 +22,7 @@ mod ellipse_wall;
 mod perram_wertheim;
 mod quartic;
 
-pub use disk_disk::{disk_disk, disk_disk_levers};
+pub use disk_disk::{disk_disk, disk_disk_levers, DiskLevers};
 pub use disk_wall::disk_wall;
 pub use dispatch::{shape_contact, shape_contact_by, shape_contact_warm, AnyContact, Shape, Warm};
 pub use ellipse_ellipse::{disk_ellipse, ellipse_disk, ellipse_ellipse, EllipseContact};

@@ -8,8 +8,8 @@
 use super::particles::Particles;
 use super::spec::ShapeKind;
 use crate::contact::{
-    disk_disk, disk_disk_levers, disk_wall, shape_contact_by, Contact, ContactMethod, Proximity,
-    Shape, Warm,
+    disk_disk, disk_disk_levers, disk_wall, shape_contact_by, Contact, ContactMethod, DiskLevers,
+    Proximity, Shape, Warm,
 };
 use crate::law::LinearDashpot;
 use crate::math::{cross, perp, Real, Vector};
@@ -319,8 +319,8 @@ pub fn evaluate(slot: &mut PairSlot, history: &mut ChordHistory, cx: &PairContex
     if j < n {
         let gj = &cx.grains[j];
         if gi.disk && gj.disk {
-            let (proximity, levers) = disk_disk_levers(&gi.disk(), &gj.disk());
-            return respond(slot, proximity, Some(levers), gi, Some(gj), gj.material, cx);
+            let (proximity, disk) = disk_disk_levers(&gi.disk(), &gj.disk());
+            return respond(slot, proximity, Some(disk), gi, Some(gj), gj.material, cx);
         }
         let proximity = solved(slot, history, p, cx.walls, cx.method);
         respond(slot, proximity, None, gi, Some(gj), gj.material, cx)
@@ -377,13 +377,13 @@ pub fn contained(first: &mut Option<usize>, q: usize) {
 }
 
 /// The law's response to the pair's `proximity` (see [`evaluate`]): `gj` is the second
-/// grain, `None` for a wall, and `m_j` the second side's material; `levers` are the
-/// lever arms of a disk pair (`disk_disk_levers`).
+/// grain, `None` for a wall, and `m_j` the second side's material; `disk` holds the
+/// lever arms and the center line of a disk pair (`disk_disk_levers`).
 #[inline(always)]
 fn respond(
     slot: &mut PairSlot,
     proximity: Proximity,
-    levers: Option<[Real; 2]>,
+    disk: Option<DiskLevers>,
     gi: &Grain,
     gj: Option<&Grain>,
     m_j: u32,
@@ -408,6 +408,7 @@ fn respond(
     let (dt, half) = (cx.dt, 0.5 * cx.dt);
 
     let t = perp(c.normal);
+    let levers = disk.map(|d| d.levers);
     // The relative velocity at the contact point, along the normal and the tangent.
     let (rate_n, rate_t) = match (gj, levers) {
         // Two disks: their rotations move the point along the tangent only.
@@ -426,8 +427,13 @@ fn respond(
     };
     let slip = if cx.advance && slot.touching {
         let x = 0.5 * (slot.point + c.point);
-        // The half-step tangent is `perp(sum) / |sum|`: one division, of the rate.
-        let sum = slot.normal + c.normal;
+        // The half-step tangent is `perp(sum) / |sum|`: one division, of the rate. For
+        // two disks `sum` is scaled by `dist` (the normal is `d / dist`), so that it
+        // does not wait on the normal's division.
+        let sum = match disk {
+            Some(disk) => slot.normal * disk.dist + disk.d,
+            None => slot.normal + c.normal,
+        };
         let rate = match gj {
             Some(gj) => gj.midstep_along(x, sum, half) - gi.midstep_along(x, sum, half),
             None => -gi.midstep_along(x, sum, half),
