@@ -14,7 +14,7 @@
 
 use crate::math::{unit, Real, Vector};
 use crate::parallel::{chunked, Executor};
-use crate::world::pairs::{Grain, GrainArrays, Incidence, PairSlot};
+use crate::world::pairs::{Grain, GrainArrays, Incidence, PairForce};
 use crate::world::particles::Particles;
 use crate::world::spec::ShapeKind;
 
@@ -98,9 +98,9 @@ pub fn drift(
 pub enum Forces<'a> {
     /// Already summed into `Particles::force` and `torque` (the serial pair loop).
     Summed,
-    /// Summed here per grain from the pairs' forces, in pair order (`Incidence::sum`),
+    /// Summed here per grain from each pair's force, in pair order (`Incidence::sum`),
     /// `Particles::force` and `torque` left as they were.
-    Gather(&'a [PairSlot], &'a Incidence),
+    Gather(&'a [PairForce], &'a Incidence),
 }
 
 /// Step 3: accelerations from the contact forces (`forces`) plus the uniform field
@@ -141,8 +141,8 @@ pub fn kick(
                     let (force, torque) = (part(force, base, len), part(torque, base, len));
                     chunk.kick(|k| (force[k], torque[k]), field, half)
                 }
-                Forces::Gather(slots, incidence) => {
-                    chunk.kick(|k| incidence.sum(slots, base + k), field, half)
+                Forces::Gather(pair_forces, incidence) => {
+                    chunk.kick(|k| incidence.sum(pair_forces, base + k), field, half)
                 }
             };
             if finite {

@@ -14,7 +14,9 @@ use crate::math::{perp, Real, Vector};
 use crate::parallel::{self, chunked, Executor};
 use crate::shape::Wall;
 use integrate::Forces;
-use pairs::{ChordHistory, Grain, GrainArrays, Incidence, PairContext, PairSlot, Scratch};
+use pairs::{
+    ChordHistory, Grain, GrainArrays, Incidence, PairContext, PairForce, PairSlot, Scratch,
+};
 use particles::Particles;
 use spec::{Resume, SceneSpec, ShapeKind};
 use std::sync::Arc;
@@ -59,6 +61,8 @@ pub struct World {
     keys: Vec<(u32, u32)>,
     scratch: Scratch,
     grains: Vec<Grain>,
+    /// Each pair's force and torques, left by the parallel pair loop for the kick.
+    pair_forces: Vec<PairForce>,
     incidence: Incidence,
     exec: Arc<Executor>,
 }
@@ -121,6 +125,7 @@ impl World {
             scratch: Scratch::default(),
             // Packed by each step's drift (and `pack` for the first forces).
             grains: vec![Grain::default(); n],
+            pair_forces: Vec::new(),
             incidence: Incidence::default(),
             exec: Arc::new(Executor::new(threads)?.with_crossover(crossover)),
         };
@@ -287,14 +292,19 @@ impl World {
             if self.incidence.is_stale() {
                 self.incidence.build(&self.pairs, n);
             }
+            self.pair_forces
+                .resize(self.pairs.len(), PairForce::default());
             chunked!(
                 self.exec,
                 n,
-                (self.pairs, self.chords),
-                |base, slots: PairSlot, chords: ChordHistory| {
+                (self.pairs, self.chords, self.pair_forces),
+                |base, slots: PairSlot, chords: ChordHistory, out: PairForce| {
                     let mut first = None;
-                    for (k, (slot, history)) in slots.iter_mut().zip(chords).enumerate() {
-                        if pairs::evaluate(slot, history, &cx) {
+                    let pairs = slots.iter_mut().zip(chords).zip(out);
+                    for (k, ((slot, history), out)) in pairs.enumerate() {
+                        let (inside, force) = pairs::evaluate(slot, history, &cx);
+                        *out = force;
+                        if inside {
                             pairs::contained(&mut first, base + k);
                         }
                     }
@@ -342,7 +352,7 @@ impl World {
     fn accelerate(&mut self, dt: Real) -> Result<(), DeemError> {
         let field = self.gravity - self.excitation.acceleration(self.time);
         let forces = if self.gathers() {
-            Forces::Gather(&self.pairs, &self.incidence)
+            Forces::Gather(&self.pair_forces, &self.incidence)
         } else {
             Forces::Summed
         };

@@ -30,13 +30,21 @@ pub struct PairSlot {
     pub point: Vector,
     /// Force on `j` at the contact point [N] (`-force` acts on `i`).
     pub force: Vector,
-    /// Torques of the contact force about `i`'s and `j`'s centers [N m] (`[1]` is 0
-    /// for a wall), so that summing them onto the grains is additions only.
-    pub torque: [Real; 2],
     /// Whether the pair touched at the last evaluation (the history is live).
     pub touching: bool,
     /// Whether the Coulomb cap held the tangential force at the last evaluation.
     pub sliding: bool,
+}
+
+/// What evaluating a pair gives the grains: the force on `j` (`-force` on `i`) and the
+/// torques about `i`'s and `j`'s centers (`[1]` is 0 for a wall), all zero unless the
+/// pair touches. The parallel pair loop leaves one per pair for the kick to gather.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PairForce {
+    /// Force on `j` [N].
+    pub force: Vector,
+    /// Torques on `i` and `j` [N m].
+    pub torque: [Real; 2],
 }
 
 /// The chord-method history of an ellipse pair (untouched for other pairs).
@@ -59,7 +67,6 @@ impl PairSlot {
             normal: Vector::zeros(),
             point: Vector::zeros(),
             force: Vector::zeros(),
-            torque: [0.0; 2],
             touching: false,
             sliding: false,
         }
@@ -76,7 +83,6 @@ impl PairSlot {
         self.touching = false;
         self.sliding = false;
         self.force = Vector::zeros();
-        self.torque = [0.0; 2];
     }
 
     /// The tangential spring as a world-frame force on `i` [N].
@@ -292,7 +298,8 @@ fn solved(
 
 /// Evaluates the pair at the end of a step: contact geometry at the new positions,
 /// then the law (`law/`), leaving the force in the slot. Returns whether one shape was
-/// found wholly inside the other (the pair is then released).
+/// found wholly inside the other (the pair is then released), and the force and
+/// torques on the grains.
 ///
 /// Velocities (NOTE: this staging keeps the whole update second order in `dt`):
 /// - the dashpots use the relative velocity at the contact point with the end-of-step
@@ -312,7 +319,11 @@ fn solved(
 /// compiled with its side and its geometry known (a disk pair then tests nothing past
 /// the two disk flags).
 #[inline(always)]
-pub fn evaluate(slot: &mut PairSlot, history: &mut ChordHistory, cx: &PairContext) -> bool {
+pub fn evaluate(
+    slot: &mut PairSlot,
+    history: &mut ChordHistory,
+    cx: &PairContext,
+) -> (bool, PairForce) {
     let p = cx.particles;
     let (i, j, n) = (slot.i as usize, slot.j as usize, p.len());
     let gi = &cx.grains[i];
@@ -352,16 +363,17 @@ pub fn evaluate_all(
     torque.fill(0.0);
     let mut first = None;
     for (q, (slot, history)) in slots.iter_mut().zip(chords).enumerate() {
-        if evaluate(slot, history, cx) {
+        let (inside, f) = evaluate(slot, history, cx);
+        if inside {
             contained(&mut first, q);
         }
         if slot.touching {
             let (i, j) = (slot.i as usize, slot.j as usize);
-            force[i] -= slot.force;
-            torque[i] += slot.torque[0];
+            force[i] -= f.force;
+            torque[i] += f.torque[0];
             if j < n {
-                force[j] += slot.force;
-                torque[j] += slot.torque[1];
+                force[j] += f.force;
+                torque[j] += f.torque[1];
             }
         }
     }
@@ -388,7 +400,7 @@ fn respond(
     gj: Option<&Grain>,
     m_j: u32,
     cx: &PairContext,
-) -> bool {
+) -> (bool, PairForce) {
     let c: Contact = match proximity {
         Proximity::Touching(c) => c,
         // A slot that did not touch is released already: no stores (a quarter of the
@@ -397,11 +409,11 @@ fn respond(
             if slot.touching {
                 slot.release();
             }
-            return false;
+            return (false, PairForce::default());
         }
         Proximity::Contained => {
             slot.release();
-            return true;
+            return (true, PairForce::default());
         }
     };
     let law = &cx.laws[gi.material as usize * cx.materials + m_j as usize];
@@ -447,7 +459,7 @@ fn respond(
     }
     let f = law.force(c.overlap, -rate_n, slip, rate_t, &mut slot.spring);
     let force = c.normal * f.normal + t * f.tangential;
-    slot.torque = match (gj, levers) {
+    let torque = match (gj, levers) {
         // Two disks: the point is on the center line, `point - c = l normal`, so
         // `cross(point - c, force) = l f_t` (`cross(normal, t) = 1`).
         (Some(_), Some([l_i, l_j])) => [-l_i * f.tangential, l_j * f.tangential],
@@ -462,7 +474,7 @@ fn respond(
     slot.point = c.point;
     slot.touching = true;
     slot.sliding = f.sliding;
-    false
+    (false, PairForce { force, torque })
 }
 
 /// Each grain's pairs in pair order, so that the forces can be summed per grain (in
@@ -523,23 +535,22 @@ impl Incidence {
         }
     }
 
-    /// The contact force and torque on grain `k` summed over its pairs in pair order.
-    /// Every pair is added without a test: one that does not touch holds a zero force
-    /// and torques (`PairSlot::release`), and adding a zero leaves the sum bit for bit
-    /// as [`evaluate_all`] has it (a sum that starts at +0 never becomes -0, and
-    /// `x + 0 = x` otherwise).
+    /// The contact force and torque on grain `k` summed from the pairs' `forces` in
+    /// pair order. Every pair is added without a test: one that does not touch gives
+    /// zeros, and adding a zero leaves the sum bit for bit as [`evaluate_all`] has it
+    /// (a sum that starts at +0 never becomes -0, and `x + 0 = x` otherwise).
     #[inline]
-    pub fn sum(&self, slots: &[PairSlot], k: usize) -> (Vector, Real) {
+    pub fn sum(&self, forces: &[PairForce], k: usize) -> (Vector, Real) {
         let (mut force, mut torque) = (Vector::zeros(), 0.0);
         let columns = self.start[k] as usize..self.start[k + 1] as usize;
         for &q in &self.columns[columns] {
-            let s = &slots[q as usize];
-            force += s.force;
-            torque += s.torque[1];
+            let f = &forces[q as usize];
+            force += f.force;
+            torque += f.torque[1];
         }
-        for s in &slots[self.rows[k] as usize..self.rows[k + 1] as usize] {
-            force -= s.force;
-            torque += s.torque[0];
+        for f in &forces[self.rows[k] as usize..self.rows[k + 1] as usize] {
+            force -= f.force;
+            torque += f.torque[0];
         }
         (force, torque)
     }
