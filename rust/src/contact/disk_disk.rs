@@ -41,14 +41,15 @@ pub fn disk_disk_levers(p: &Disk, q: &Disk) -> (Proximity, DiskLevers) {
     if dist + small <= large {
         return (Proximity::Contained, DiskLevers::default());
     }
-    // The point's distance from p's center to the radical line is
-    // x = (dist^2 + r_p^2 - r_q^2) / (2 dist) = fraction * dist: `fraction` divides by
-    // `dist^2`, not waiting on the square root as the normal's division does.
-    let fraction = 0.5 + 0.5 * (p.r - q.r) * (p.r + q.r) / dist2;
+    // One division, by `dist^2`, which does not wait on the square root: the normal is
+    // `d / dist = d dist / dist^2`, and the point's distance from p's center to the
+    // radical line is x = (dist^2 + r_p^2 - r_q^2) / (2 dist) = fraction * dist.
+    let inverse2 = 1.0 / dist2;
+    let fraction = 0.5 + 0.5 * (p.r - q.r) * (p.r + q.r) * inverse2;
     let x = fraction * dist;
     let contact = Contact {
         overlap: reach - dist,
-        normal: d * (1.0 / dist),
+        normal: d * (dist * inverse2),
         point: p.center + d * fraction,
     };
     let levers = DiskLevers {
