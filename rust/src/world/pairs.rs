@@ -442,15 +442,27 @@ fn respond(
         // The half-step tangent is `perp(sum) / |sum|`: one division, of the rate. For
         // two disks `sum` is scaled by `dist` (the normal is `d / dist`), so that it
         // does not wait on the normal's division.
-        let sum = match disk {
-            Some(disk) => slot.normal * disk.dist + disk.d,
-            None => slot.normal + c.normal,
+        // Its square norm, for unit normals, is `2 dist^2 + 2 dist (n_old . d)`, which
+        // waits on the square root `dist` only.
+        let (sum, norm2) = match disk {
+            Some(disk) => {
+                let (dist, d) = (disk.dist, disk.d);
+                let along = slot.normal.dot(&d);
+                (
+                    slot.normal * dist + d,
+                    2.0 * (d.norm_squared() + dist * along),
+                )
+            }
+            None => {
+                let sum = slot.normal + c.normal;
+                (sum, sum.norm_squared())
+            }
         };
         let rate = match gj {
             Some(gj) => gj.midstep_along(x, sum, half) - gi.midstep_along(x, sum, half),
             None => -gi.midstep_along(x, sum, half),
         };
-        dt * rate / sum.norm()
+        dt * rate / norm2.sqrt()
     } else {
         0.0
     };
