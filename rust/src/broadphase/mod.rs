@@ -44,19 +44,6 @@ fn push_walls(b: &Bodies, i: usize, walls: &[Wall], skin: Real, out: &mut Vec<(u
     }
 }
 
-/// Inserts `j` into the ascending list `list`: a grain's neighbours are a handful,
-/// for which this insertion sort is several times cheaper than a general sort.
-#[inline]
-fn insert_sorted(list: &mut Vec<u32>, j: u32) {
-    list.push(j);
-    let mut at = list.len() - 1;
-    while at > 0 && list[at - 1] > j {
-        list[at] = list[at - 1];
-        at -= 1;
-    }
-    list[at] = j;
-}
-
 /// Every candidate pair by testing all of them, `O(n^2)`: the reference for tests.
 pub fn brute_force(b: &Bodies, walls: &[Wall], skin: Real) -> Vec<(u32, u32)> {
     let n = b.position.len();
@@ -195,11 +182,12 @@ impl Grid {
                         let range = cell_start[cc] as usize..cell_start[cc + 1] as usize;
                         for &j in &sorted[range] {
                             if j as usize > i && near(b, i, j as usize, skin) {
-                                insert_sorted(&mut neighbours, j);
+                                neighbours.push(j);
                             }
                         }
                     }
                 }
+                neighbours.sort_unstable();
                 out.extend(neighbours.iter().map(|&j| (i as u32, j)));
                 push_walls(b, i, walls, skin, out);
             }
