@@ -83,6 +83,7 @@ pub fn drift(
                 acceleration,
                 angular_acceleration: alpha,
                 semi_axes: part(semi_axes, base, len),
+                axis,
                 material: part(material, base, len),
                 shape,
             };

@@ -137,6 +137,7 @@ pub(crate) fn pair_guesses(c: &[Real; 5]) -> Option<(Real, Real)> {
 /// error targets allow ~16 eps in `t`), so no step is spent confirming a root. Returns
 /// the roots and `f1 / 2` at each; `None` after 12 steps or on leaving the finite
 /// numbers.
+#[inline(always)]
 pub(crate) fn halley_pair(
     c: &[Real; 5],
     f: &impl Fn([Real; 2]) -> ([Real; 2], [Real; 2]),

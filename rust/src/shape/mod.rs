@@ -6,7 +6,8 @@ use crate::error::{check_finite, check_length, check_size, DeemError};
 use crate::math::{perp, unit, Real, Vector};
 
 /// An ellipse with semi-axis `a` along its body axis `axis` and `b` along `perp(axis)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// (`Default` is all zeros, not a valid ellipse: a placeholder for storage only.)
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Ellipse {
     /// Center [m].
     pub center: Vector,
