@@ -47,7 +47,7 @@ struct Offset {
 }
 
 impl Offset {
-    #[inline]
+    #[inline(always)]
     fn new(p: &Ellipse, q: &Ellipse, d: Vector) -> Offset {
         let body = |axis: Vector| Vector::new(d.dot(&axis), d.dot(&perp(axis)));
         Offset {
@@ -76,6 +76,7 @@ impl Frame {
     /// `t = 0`), so that the far point `X(inf) = -u0` lies well outside `q`; if it does
     /// not (deep or crossed pairs), the base is taken a quarter turn round, whichever
     /// side puts the far point farther out.
+    #[inline(always)]
     fn new(p: &Ellipse, q: &Ellipse, o: &Offset) -> (Frame, [Real; 5]) {
         let f1 = q.axis;
         let (cr, sr) = (f1.dot(&p.axis), f1.dot(&perp(p.axis)));
@@ -113,7 +114,7 @@ impl Frame {
     }
 
     /// The frame for base vector `u0` of length `rho`.
-    #[inline]
+    #[inline(always)]
     fn with_base(l: [[Real; 2]; 2], w: Vector, u0: Vector, rho: Real) -> Frame {
         let apply =
             |x: Vector| Vector::new(l[0][0] * x.x + l[0][1] * x.y, l[1][0] * x.x + l[1][1] * x.y);
@@ -136,7 +137,7 @@ impl Frame {
     }
 
     /// `P(t)` and `P'(t) / 2` from `V(t)` (see the module doc).
-    #[inline]
+    #[inline(always)]
     fn eval(&self, t: Real) -> (Real, Real) {
         let [v0, v1, v2] = self.v;
         // NOTE: v0 + v1 t and v2 t^2 side by side (not Horner's rule), and half the
@@ -152,7 +153,7 @@ impl Frame {
     }
 
     /// [`Frame::eval`] at two points, componentwise in lockstep (so that it vectorises).
-    #[inline]
+    #[inline(always)]
     fn eval_pair(&self, t: [Real; 2]) -> ([Real; 2], [Real; 2]) {
         let mut out = ([0.0; 2], [0.0; 2]);
         for k in 0..2 {
@@ -162,7 +163,7 @@ impl Frame {
     }
 
     /// Coefficients (low order first) of `P(t) = |V(t)|^2 - rho^2 (1 + t^2)^2`.
-    #[inline]
+    #[inline(always)]
     fn quartic(&self) -> [Real; 5] {
         let [v0, v1, v2] = self.v;
         let r2 = self.rho * self.rho;
@@ -179,7 +180,7 @@ impl Frame {
 /// `t = tan(psi/2)` of the directions of `x1` and `x2`, points near the circle of
 /// radius `r`, from the direction of the base vector `u0`, given `r_u = r |u0|`, or
 /// `None` if one is near the far side `psi = pi`, where `t` blows up.
-#[inline]
+#[inline(always)]
 fn parameter_pair(u0: Vector, x1: Vector, x2: Vector, r_u: Real) -> Option<(Real, Real)> {
     // tan(psi/2) = sin / (1 + cos), taking |x| = r (and both times |x| |u0|): only a
     // guess for Halley, and x is last step's crossing, within a step's motion of the
@@ -250,9 +251,41 @@ pub fn ellipse_ellipse(
 
 /// The chord method for a pair that passed the cheap rejections (`d = c_q - c_p`).
 /// NOTE: kept out of line so that the rejections, which most candidate pairs of a
-/// neighbour list end in, inline into the caller.
+/// neighbour list end in, inline into the caller. On x86-64 CPUs with AVX its body is
+/// compiled for AVX too and that copy is taken: the three-operand instructions drop
+/// most of the register copies of the SSE2 baseline, while every arithmetic operation
+/// stays the same IEEE operation (AVX adds no fused multiply-add), so both copies give
+/// the same results bit for bit.
 #[inline(never)]
 fn chord_method(
+    p: &Ellipse,
+    q: &Ellipse,
+    d: Vector,
+    warm: Option<&[Vector; 2]>,
+) -> Proximity<EllipseContact> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX (detected just above).
+        return unsafe { chord_method_avx(p, q, d, warm) };
+    }
+    chord_body(p, q, d, warm)
+}
+
+/// [`chord_body`] compiled for AVX (see [`chord_method`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn chord_method_avx(
+    p: &Ellipse,
+    q: &Ellipse,
+    d: Vector,
+    warm: Option<&[Vector; 2]>,
+) -> Proximity<EllipseContact> {
+    chord_body(p, q, d, warm)
+}
+
+/// The body of [`chord_method`].
+#[inline(always)]
+fn chord_body(
     p: &Ellipse,
     q: &Ellipse,
     d: Vector,
@@ -266,10 +299,14 @@ fn chord_method(
     // the base point; taken only when it provably found the only two crossings.
     let from =
         |guess: Option<(Real, Real)>| guess.and_then(|(a, b)| two_crossings(&frame, &c, a, b));
-    let fast = warm
-        .and_then(|pts| from(warm_guesses(p, &frame, pts)))
-        .or_else(|| from(pade_guesses(&c)))
-        .or_else(|| from(pair_guesses(&c)));
+    // NOTE: `if`s, not `Option::or_else`, which is not inlined into the AVX copy.
+    let mut fast = warm.and_then(|pts| from(warm_guesses(p, &frame, pts)));
+    if fast.is_none() {
+        fast = from(pade_guesses(&c));
+    }
+    if fast.is_none() {
+        fast = from(pair_guesses(&c));
+    }
     let (t1, t2, crossings) = match fast {
         Some((t1, t2)) => (t1, t2, 2),
         None => {
@@ -340,6 +377,7 @@ fn chord_method(
 }
 
 /// Guesses for the crossings from last step's crossings `pts` (world frame).
+#[inline(always)]
 fn warm_guesses(p: &Ellipse, frame: &Frame, pts: &[Vector; 2]) -> Option<(Real, Real)> {
     // The points in p's scaled frame times a b, so that no reciprocal is needed.
     let ab = p.a * p.b;
@@ -596,6 +634,60 @@ mod tests {
             warm_taken + 5 >= two,
             "warm start taken {warm_taken} of {two} times"
         );
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx_copy_gives_the_same_bits() {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            return;
+        }
+        // Pairs from touching to crossed (overlaps up to half the support sum, aspect
+        // 1-6), cold and warm-started from the chord of a slightly different pose.
+        let mut s = 12345u64;
+        let mut uniform = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        };
+        let mut touching = 0;
+        for _ in 0..20_000 {
+            let b = 0.2 + uniform();
+            let p = ell(
+                uniform(),
+                uniform(),
+                b * (1.0 + 5.0 * uniform()),
+                b,
+                7.0 * uniform(),
+            );
+            let u = crate::math::unit(7.0 * uniform());
+            let q0 = ell(
+                0.0,
+                0.0,
+                0.5 + uniform(),
+                0.3 + 0.3 * uniform(),
+                7.0 * uniform(),
+            );
+            let reach = p.support(u) + q0.support(u);
+            let c = p.center + u * (reach * (1.0 - 0.5 * uniform() * uniform()));
+            let q = Ellipse::new_unchecked(c, q0.a, q0.b, q0.axis);
+            let d = q.center - p.center;
+            let cold = chord_body(&p, &q, d, None);
+            // SAFETY: AVX was detected above.
+            assert_eq!(unsafe { chord_method_avx(&p, &q, d, None) }, cold);
+            if let Proximity::Touching(c) = cold {
+                touching += 1;
+                let shift = Vector::new(1e-5 * uniform(), -1e-5 * uniform());
+                let q2 = Ellipse::new_unchecked(q.center + shift, q.a, q.b, q.axis);
+                let d2 = q2.center - p.center;
+                let warm = chord_body(&p, &q2, d2, Some(&c.chord));
+                // SAFETY: as above.
+                let avx = unsafe { chord_method_avx(&p, &q2, d2, Some(&c.chord)) };
+                assert_eq!(avx, warm);
+            }
+        }
+        assert!(touching > 5_000, "{touching}");
     }
 
     #[test]

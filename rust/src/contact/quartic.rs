@@ -85,6 +85,7 @@ pub(crate) fn cubic_real_roots(c: [Real; 4]) -> ([Real; 3], usize) {
 /// of the bench's pairs (that model's took 2 to 7, 2.8 on average, and had no real
 /// roots for 5 % of them). `N` is taken times `det`, the determinant of the system for
 /// `e1, e2`, so that no division precedes the square root.
+#[inline(always)]
 pub(crate) fn pade_guesses(c: &[Real; 5]) -> Option<(Real, Real)> {
     // c3 + e1 c2 + e2 c1 = 0 and c4 + e1 c3 + e2 c2 = 0 (the t^3 and t^4 terms of
     // P D - N), solved by Cramer's rule: e1 = d1 / det, e2 = d2 / det.
