@@ -14,6 +14,7 @@
 
 use crate::math::{unit, Real, Vector};
 use crate::parallel::{chunked, Executor};
+use crate::shape::Ellipse;
 use crate::world::pairs::{Grain, GrainArrays, Incidence, PairSlot};
 use crate::world::particles::Particles;
 use crate::world::spec::ShapeKind;
@@ -45,17 +46,19 @@ pub fn drift(
     chunked!(
         exec,
         n,
-        (p.velocity, p.omega, p.position, p.angle, p.axis, grains),
+        (p.velocity, p.omega, p.position, p.angle, p.axis, p.ellipse, grains),
         |base,
          velocity: Vector,
          omega: Real,
          position: Vector,
          angle: Real,
          axis: Vector,
+         ellipse: Ellipse,
          grains: Grain| {
             let len = velocity.len();
             let (omega, position) = (&mut omega[..len], &mut position[..len]);
             let (angle, axis) = (&mut angle[..len], &mut axis[..len]);
+            let ellipse = &mut ellipse[..len];
             let (acceleration, alpha) = (part(acceleration, base, len), part(alpha, base, len));
             let (shape, bonded) = (part(shape, base, len), part(bonded, base, len));
             let since = part(since, base, len);
@@ -71,9 +74,11 @@ pub fn drift(
                 position[k] += v * dt;
                 angle[k] += w * dt;
                 moved |= (position[k] - since[k]).norm_squared() > limit;
+                ellipse[k].center = position[k];
                 // A disk's contacts never read its axis: skip the sin/cos.
                 if shape[k] == ShapeKind::Ellipse {
                     axis[k] = unit(angle[k]);
+                    ellipse[k].axis = axis[k];
                 }
             }
             let arrays = GrainArrays {
@@ -83,7 +88,6 @@ pub fn drift(
                 acceleration,
                 angular_acceleration: alpha,
                 semi_axes: part(semi_axes, base, len),
-                axis,
                 material: part(material, base, len),
                 shape,
             };

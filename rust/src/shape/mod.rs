@@ -6,8 +6,7 @@ use crate::error::{check_finite, check_length, check_size, DeemError};
 use crate::math::{perp, unit, Real, Vector};
 
 /// An ellipse with semi-axis `a` along its body axis `axis` and `b` along `perp(axis)`.
-/// (`Default` is all zeros, not a valid ellipse: a placeholder for storage only.)
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ellipse {
     /// Center [m].
     pub center: Vector,

@@ -110,12 +110,8 @@ pub struct Grain {
     pub omega: Real,
     /// Predicted end-of-step angular velocity [rad/s].
     pub predicted_omega: Real,
-    /// The grain's shape as an ellipse (center `position`); a disk as the circle
-    /// `a = b = r` with axis `+x`, as the chord method and Perram–Wertheim take it.
-    /// NOTE: kept whole, so that the kernels read it in place: an `Ellipse` assembled
-    /// per pair from separate fields is stored piecewise and read back in 16-byte
-    /// loads, which cannot be forwarded from those stores and stall.
-    pub ellipse: Ellipse,
+    /// Radius of a disk, first semi-axis of an ellipse [m].
+    pub radius: Real,
     /// Row of the materials table.
     pub material: u32,
     /// Whether the grain is a disk.
@@ -138,8 +134,6 @@ pub struct GrainArrays<'a> {
     pub angular_acceleration: &'a [Real],
     /// Semi-axes [m].
     pub semi_axes: &'a [[Real; 2]],
-    /// Unit body x-axes (read for ellipses only).
-    pub axis: &'a [Vector],
     /// Rows of the materials table.
     pub material: &'a [u32],
     /// Disk or ellipse.
@@ -157,7 +151,6 @@ impl<'a> GrainArrays<'a> {
             acceleration: &p.acceleration[r.clone()],
             angular_acceleration: &p.angular_acceleration[r.clone()],
             semi_axes: &p.semi_axes[r.clone()],
-            axis: &p.axis[r.clone()],
             material: &p.material[r.clone()],
             shape: &p.shape[r],
         }
@@ -172,21 +165,18 @@ impl Grain {
         let len = grains.len();
         let (position, velocity, omega) = (&a.position[..len], &a.velocity[..len], &a.omega[..len]);
         let (acceleration, alpha) = (&a.acceleration[..len], &a.angular_acceleration[..len]);
-        let (semi_axes, axis) = (&a.semi_axes[..len], &a.axis[..len]);
-        let (material, shape) = (&a.material[..len], &a.shape[..len]);
+        let (semi_axes, material, shape) =
+            (&a.semi_axes[..len], &a.material[..len], &a.shape[..len]);
         for (k, g) in grains.iter_mut().enumerate() {
-            let disk = shape[k] == ShapeKind::Disk;
-            let [a, b] = semi_axes[k];
-            let e1 = if disk { Vector::new(1.0, 0.0) } else { axis[k] };
             *g = Grain {
                 position: position[k],
                 velocity: velocity[k],
                 predicted: velocity[k] + acceleration[k] * half,
                 omega: omega[k],
                 predicted_omega: omega[k] + alpha[k] * half,
-                ellipse: Ellipse::new_unchecked(position[k], a, b, e1),
+                radius: semi_axes[k][0],
                 material: material[k],
-                disk,
+                disk: shape[k] == ShapeKind::Disk,
             };
         }
     }
@@ -196,7 +186,7 @@ impl Grain {
     fn disk(&self) -> Disk {
         Disk {
             center: self.position,
-            r: self.ellipse.a,
+            r: self.radius,
         }
     }
 
@@ -259,7 +249,7 @@ pub fn geometry(
     } else {
         closed_form_grains(gi, &grains[j])
     };
-    closed.unwrap_or_else(|| solved(slot, history, grains, walls, method))
+    closed.unwrap_or_else(|| solved(slot, history, p, walls, method))
 }
 
 /// A disk with a wall in closed form, without building the shapes; `None` for an
@@ -275,47 +265,52 @@ fn closed_form_grains(gi: &Grain, gj: &Grain) -> Option<Proximity> {
     (gi.disk && gj.disk).then(|| disk_disk(&gi.disk(), &gj.disk()))
 }
 
-/// The geometry of a pair with an ellipse, by `method` (see [`geometry`]), from the
-/// packed grains (`grains.len()` of them; `j` beyond is a wall), keeping the chord
-/// method's result in `history`.
+/// The geometry of a pair with an ellipse, by `method` (see [`geometry`]), keeping the
+/// chord method's result in `history`. The shapes are read in place from
+/// `Particles::ellipse` (NOTE: an `Ellipse` assembled per pair from separate fields is
+/// stored piecewise and read back by the kernel in 16-byte loads, which cannot be
+/// forwarded from those stores and stall).
 #[inline(never)]
 fn solved(
     slot: &PairSlot,
     history: &mut ChordHistory,
-    grains: &[Grain],
+    p: &Particles,
     walls: &[Wall],
     method: ContactMethod,
 ) -> Proximity {
-    let (i, j, n) = (slot.i as usize, slot.j as usize, grains.len());
-    let gi = &grains[i];
+    let (i, j, n) = (slot.i as usize, slot.j as usize, p.len());
+    let (ellipses, kinds) = (&p.ellipse[..n], &p.shape[..n]);
+    let ei = &ellipses[i];
+    let disk = |e: &Ellipse| Disk {
+        center: e.center,
+        r: e.a,
+    };
     // The closed forms (the callers take a disk's first; here for completeness).
     let closed = if j >= n {
         let wall = &walls[j - n];
-        Some(if gi.disk {
-            disk_wall(&gi.disk(), wall)
-        } else {
-            ellipse_wall(&gi.ellipse, wall)
+        Some(match kinds[i] {
+            ShapeKind::Disk => disk_wall(&disk(ei), wall),
+            ShapeKind::Ellipse => ellipse_wall(ei, wall),
         })
     } else {
-        closed_form_grains(gi, &grains[j])
+        let both = kinds[i] == ShapeKind::Disk && kinds[j] == ShapeKind::Disk;
+        both.then(|| disk_disk(&disk(ei), &disk(&ellipses[j])))
     };
-    let (p, q) = match closed {
-        Some(proximity) => {
-            if let Proximity::Touching(_) = proximity {
-                history.four_crossings = false;
-            }
-            return proximity;
-        }
-        None => (&gi.ellipse, &grains[j].ellipse),
-    };
-    if method == ContactMethod::PerramWertheim {
-        let proximity = perram_wertheim(p, q, slot.touching.then_some(slot.normal));
+    if let Some(proximity) = closed {
         if let Proximity::Touching(_) = proximity {
             history.four_crossings = false;
         }
         return proximity;
     }
-    match ellipse_ellipse(p, q, slot.touching.then_some(&history.chord)) {
+    let ej = &ellipses[j];
+    if method == ContactMethod::PerramWertheim {
+        let proximity = perram_wertheim(ei, ej, slot.touching.then_some(slot.normal));
+        if let Proximity::Touching(_) = proximity {
+            history.four_crossings = false;
+        }
+        return proximity;
+    }
+    match ellipse_ellipse(ei, ej, slot.touching.then_some(&history.chord)) {
         Proximity::Touching(c) => {
             history.chord = c.chord;
             history.four_crossings = c.crossings == 4;
@@ -358,14 +353,14 @@ pub fn evaluate(slot: &mut PairSlot, history: &mut ChordHistory, cx: &PairContex
             let (proximity, levers) = disk_disk_levers(&gi.disk(), &gj.disk());
             return respond(slot, proximity, Some(levers), gi, Some(gj), gj.material, cx);
         }
-        let proximity = solved(slot, history, cx.grains, cx.walls, cx.method);
+        let proximity = solved(slot, history, p, cx.walls, cx.method);
         respond(slot, proximity, None, gi, Some(gj), gj.material, cx)
     } else {
         let (wall, m_j) = (&cx.walls[j - n], cx.wall_material[j - n]);
         if let Some(proximity) = closed_form_wall(gi, wall) {
             return respond(slot, proximity, None, gi, None, m_j, cx);
         }
-        let proximity = solved(slot, history, cx.grains, cx.walls, cx.method);
+        let proximity = solved(slot, history, p, cx.walls, cx.method);
         respond(slot, proximity, None, gi, None, m_j, cx)
     }
 }

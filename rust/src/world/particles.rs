@@ -24,6 +24,10 @@ pub struct Particles {
     /// Unit body x-axes, `unit(angle)`, kept in step with `angle` for ellipses (a disk's
     /// stays at its initial value: no contact reads it).
     pub axis: Vec<Vector>,
+    /// Each grain as the contact kernels take it, kept in step with `position` and
+    /// `axis` (by `integrate::drift`): the ellipse, or a disk as the circle `a = b = r`
+    /// with axis `+x`. The pair loop reads these in place.
+    pub ellipse: Vec<Ellipse>,
     /// Velocities [m/s].
     pub velocity: Vec<Vector>,
     /// Angular velocities [rad/s].
@@ -70,6 +74,7 @@ impl Particles {
             position: Vec::with_capacity(n),
             angle: Vec::with_capacity(n),
             axis: Vec::with_capacity(n),
+            ellipse: Vec::with_capacity(n),
             velocity: Vec::with_capacity(n),
             omega: Vec::with_capacity(n),
             acceleration: vec![Vector::zeros(); n],
@@ -96,6 +101,11 @@ impl Particles {
             p.position.push(s.position);
             p.angle.push(s.angle);
             p.axis.push(unit(s.angle));
+            let e1 = match s.shape {
+                ShapeKind::Disk => Vector::new(1.0, 0.0),
+                ShapeKind::Ellipse => unit(s.angle),
+            };
+            p.ellipse.push(Ellipse::new_unchecked(s.position, a, b, e1));
             let inertia = 0.25 * mass * (a * a + b * b);
             p.mass.push(mass);
             p.inertia.push(inertia);
