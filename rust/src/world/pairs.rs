@@ -8,12 +8,12 @@
 use super::particles::Particles;
 use super::spec::ShapeKind;
 use crate::contact::{
-    disk_disk, disk_disk_levers, disk_wall, shape_contact_by, Contact, ContactMethod, DiskLevers,
-    Proximity, Shape, Warm,
+    disk_disk, disk_disk_levers, disk_wall, ellipse_ellipse, ellipse_wall, perram_wertheim,
+    Contact, ContactMethod, DiskLevers, Proximity,
 };
 use crate::law::LinearDashpot;
 use crate::math::{cross, perp, Real, Vector};
-use crate::shape::{Disk, Wall};
+use crate::shape::{Disk, Ellipse, Wall};
 
 /// One candidate pair `(i, j)`, `i < j`; `j >= n` is wall `j - n`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -263,7 +263,11 @@ fn closed_form_grains(gi: &Grain, gj: &Grain) -> Option<Proximity> {
     (gi.disk && gj.disk).then(|| disk_disk(&gi.disk(), &gj.disk()))
 }
 
-/// The geometry of a pair with an ellipse, by `method` (see [`geometry`]).
+/// The geometry of a pair with an ellipse, by `method` (see [`geometry`]), keeping the
+/// chord method's result in `history`. The shapes are read in place from
+/// `Particles::ellipse` (NOTE: an `Ellipse` assembled per pair from separate fields is
+/// stored piecewise and read back by the kernel in 16-byte loads, which cannot be
+/// forwarded from those stores and stall).
 #[inline(never)]
 fn solved(
     slot: &PairSlot,
@@ -273,26 +277,45 @@ fn solved(
     method: ContactMethod,
 ) -> Proximity {
     let (i, j, n) = (slot.i as usize, slot.j as usize, p.len());
-    let other = if j >= n {
-        Shape::Wall(walls[j - n])
-    } else {
-        p.shape(j)
+    let (ellipses, kinds) = (&p.ellipse[..n], &p.shape[..n]);
+    let ei = &ellipses[i];
+    let disk = |e: &Ellipse| Disk {
+        center: e.center,
+        r: e.a,
     };
-    let warm = slot.touching.then_some(Warm {
-        chord: &history.chord,
-        normal: slot.normal,
-    });
-    match shape_contact_by(&p.shape(i), &other, method, warm) {
-        Some(Proximity::Touching(c)) => {
-            if let Some(chord) = c.chord {
-                history.chord = chord;
-            }
+    // The closed forms (the callers take a disk's first; here for completeness).
+    let closed = if j >= n {
+        let wall = &walls[j - n];
+        Some(match kinds[i] {
+            ShapeKind::Disk => disk_wall(&disk(ei), wall),
+            ShapeKind::Ellipse => ellipse_wall(ei, wall),
+        })
+    } else {
+        let both = kinds[i] == ShapeKind::Disk && kinds[j] == ShapeKind::Disk;
+        both.then(|| disk_disk(&disk(ei), &disk(&ellipses[j])))
+    };
+    if let Some(proximity) = closed {
+        if let Proximity::Touching(_) = proximity {
+            history.four_crossings = false;
+        }
+        return proximity;
+    }
+    let ej = &ellipses[j];
+    if method == ContactMethod::PerramWertheim {
+        let proximity = perram_wertheim(ei, ej, slot.touching.then_some(slot.normal));
+        if let Proximity::Touching(_) = proximity {
+            history.four_crossings = false;
+        }
+        return proximity;
+    }
+    match ellipse_ellipse(ei, ej, slot.touching.then_some(&history.chord)) {
+        Proximity::Touching(c) => {
+            history.chord = c.chord;
             history.four_crossings = c.crossings == 4;
             Proximity::Touching(c.contact)
         }
-        Some(Proximity::Contained) => Proximity::Contained,
-        // A pair is never two walls, so `None` does not occur.
-        Some(Proximity::Separated) | None => Proximity::Separated,
+        Proximity::Contained => Proximity::Contained,
+        Proximity::Separated => Proximity::Separated,
     }
 }
 
