@@ -67,8 +67,17 @@ impl Simulation {
         record_every: u64,
         particle_every: u64,
     ) -> Result<(), DeemError> {
-        for _ in 0..steps {
-            self.world.step()?;
+        let mut left = steps;
+        while left > 0 {
+            // The steps up to the next record, snapshot or the end of the run, the
+            // world fusing each step's kick with the next one's drift in between.
+            let step = self.world.step;
+            let mut run = left.min(record_every - step % record_every);
+            if particle_every > 0 {
+                run = run.min(particle_every - step % particle_every);
+            }
+            self.world.advance(run)?;
+            left -= run;
             let step = self.world.step;
             if step.is_multiple_of(record_every) {
                 self.record();

@@ -136,7 +136,7 @@ impl World {
                 world.pack();
                 world.preload(spec);
                 world.forces(false)?;
-                world.accelerate(0.0)?;
+                world.pass(Some(0.0), false)?;
             }
         }
         Ok(world)
@@ -347,18 +347,29 @@ impl World {
         )
     }
 
-    /// Accelerations of the current forces at the current time, then a kick of `dt`
-    /// (the final half kick of a step, or 0 at the start of a simulation).
-    fn accelerate(&mut self, dt: Real) -> Result<(), DeemError> {
+    /// One pass over the grains (`integrate::pass`): with `kick` the accelerations of
+    /// the current forces at the current time and a kick of that `dt` (the final half
+    /// kick of a step, or 0 at the start of a simulation), then with `drift` the drift
+    /// that opens the next step. Returns whether the drift moved a grain beyond the
+    /// broadphase's limit.
+    fn pass(&mut self, kick: Option<Real>, drift: bool) -> Result<bool, DeemError> {
         let field = self.gravity - self.excitation.acceleration(self.time);
         let forces = if self.gathers() {
             Forces::Gather(&self.pair_forces, &self.incidence)
         } else {
             Forces::Summed
         };
-        match integrate::kick(&mut self.particles, forces, dt, field, &self.exec) {
-            None => Ok(()),
-            Some(particle) => Err(DeemError::NonFinite {
+        let kick = kick.map(|dt| integrate::Kick { forces, dt, field });
+        // The grid is built for these grains since `World::new`.
+        let drift = drift.then(|| integrate::Drift {
+            dt: self.dt,
+            since: self.grid.built_at(),
+            limit: self.grid.limit(),
+        });
+        let (p, grains) = (&mut self.particles, &mut self.grains);
+        match integrate::pass(p, grains, kick, drift, &self.exec) {
+            (None, moved) => Ok(moved),
+            (Some(particle), _) => Err(DeemError::NonFinite {
                 step: self.step,
                 time: self.time,
                 particle,
@@ -368,22 +379,35 @@ impl World {
 
     /// Advances the world by one time step `dt` (see `integrate` for the scheme).
     pub fn step(&mut self) -> Result<(), DeemError> {
-        let exec = Arc::clone(&self.exec);
-        exec.install(self.particles.len(), || self.advance())
+        self.advance(1)
     }
 
-    fn advance(&mut self) -> Result<(), DeemError> {
-        // The grid is built for these grains since `World::new`.
-        let (since, limit) = (self.grid.built_at(), self.grid.limit());
-        let (p, grains) = (&mut self.particles, &mut self.grains);
-        let moved = integrate::drift(p, grains, self.dt, &self.exec, (since, limit));
-        self.step += 1;
-        self.time = self.origin.0 + (self.step - self.origin.1) as Real * self.dt;
-        if moved {
-            self.rebuild_pairs();
-        }
-        self.forces(true)?;
-        self.accelerate(self.dt)
+    /// Advances the world by `steps` time steps, on the executor's threads throughout,
+    /// each step's kick and the next one's drift in one pass over the grains: the same
+    /// operations per grain in the same order as `steps` calls of [`World::step`], to
+    /// the bit. An error stops at the step it names; the grains are then left as the
+    /// failing pass left them (for a grain gone non-finite, with the next step's drift
+    /// applied after the kick, the step counter and time still those of the error).
+    pub fn advance(&mut self, steps: u64) -> Result<(), DeemError> {
+        let exec = Arc::clone(&self.exec);
+        exec.install(self.particles.len(), || {
+            if steps == 0 {
+                return Ok(());
+            }
+            let mut moved = self.pass(None, true)?;
+            for left in (0..steps).rev() {
+                self.step += 1;
+                self.time = self.origin.0 + (self.step - self.origin.1) as Real * self.dt;
+                if moved {
+                    self.rebuild_pairs();
+                }
+                self.forces(true)?;
+                // The kick closing this step, and unless it is the last the drift
+                // opening the next.
+                moved = self.pass(Some(self.dt), left > 0)?;
+            }
+            Ok(())
+        })
     }
 }
 
