@@ -353,13 +353,16 @@ impl World {
     /// that opens the next step. Returns whether the drift moved a grain beyond the
     /// broadphase's limit.
     fn pass(&mut self, kick: Option<Real>, drift: bool) -> Result<bool, DeemError> {
-        let field = self.gravity - self.excitation.acceleration(self.time);
         let forces = if self.gathers() {
             Forces::Gather(&self.pair_forces, &self.incidence)
         } else {
             Forces::Summed
         };
-        let kick = kick.map(|dt| integrate::Kick { forces, dt, field });
+        let kick = kick.map(|dt| integrate::Kick {
+            forces,
+            dt,
+            field: self.gravity - self.excitation.acceleration(self.time),
+        });
         // The grid is built for these grains since `World::new`.
         let drift = drift.then(|| integrate::Drift {
             dt: self.dt,
