@@ -25,8 +25,8 @@ pub struct Particles {
     /// stays at its initial value: no contact reads it).
     pub axis: Vec<Vector>,
     /// Each grain as the contact kernels take it, kept in step with `position` and
-    /// `axis` (by the drift, `integrate::pass`): the ellipse, or a disk as the circle `a = b = r`
-    /// with axis `+x`. The pair loop reads these in place.
+    /// `axis` (by the drift, `integrate::pass`): the ellipse, or a disk as the circle
+    /// `a = b = r` with axis `+x`. The pair loop reads these in place.
     pub ellipse: Vec<Ellipse>,
     /// Velocities [m/s].
     pub velocity: Vec<Vector>,
