@@ -148,15 +148,12 @@ impl Particles {
     /// The shape of particle `i` where it is now.
     #[inline]
     pub fn shape(&self, i: usize) -> Shape {
-        let [a, b] = self.semi_axes[i];
         match self.shape[i] {
             ShapeKind::Disk => Shape::Disk(Disk {
                 center: self.position[i],
-                r: a,
+                r: self.semi_axes[i][0],
             }),
-            ShapeKind::Ellipse => {
-                Shape::Ellipse(Ellipse::new_unchecked(self.position[i], a, b, self.axis[i]))
-            }
+            ShapeKind::Ellipse => Shape::Ellipse(self.ellipse[i]),
         }
     }
 }
