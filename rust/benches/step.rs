@@ -11,6 +11,7 @@
 //! `cargo bench --bench step -- 'pile/disks/500/'` runs one case.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use deem::contact::ContactMethod;
 use deem::law::Material;
 use deem::math::{Real, Vector};
 use deem::{HistorySpec, ParticleSpec, SceneSpec, Simulation, WallSpec};
@@ -90,8 +91,14 @@ fn settled_tile(ellipses: bool, settle: u64) -> (SceneSpec, Real) {
 
 /// `copies` copies of the settled tile side by side, at rest, in one box (the floor
 /// and the two end walls), each with its tile's contact springs (a copy's contacts
-/// with an end wall become contacts with the next copy, left to the first steps).
-fn tiled_pile(tile: &(SceneSpec, Real), copies: usize, threads: usize) -> Simulation {
+/// with an end wall become contacts with the next copy, left to the first steps),
+/// ellipse pairs solved by `method`.
+fn tiled_pile(
+    tile: &(SceneSpec, Real),
+    copies: usize,
+    threads: usize,
+    method: ContactMethod,
+) -> Simulation {
     let (tile, width) = tile;
     let m = tile.particles.len();
     let n = m * copies;
@@ -131,6 +138,7 @@ fn tiled_pile(tile: &(SceneSpec, Real), copies: usize, threads: usize) -> Simula
     ];
     let mut spec = SceneSpec::new(particles, walls, tile.materials[0], tile.dt);
     spec.history = history;
+    spec.contact_method = method;
     Simulation::new(&spec, Some(threads)).unwrap()
 }
 
@@ -167,22 +175,42 @@ fn piles(c: &mut Criterion) {
         .sample_size(10)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    for ellipses in [false, true] {
-        let kind = if ellipses { "ellipses" } else { "disks" };
-        let mut tile = None;
+    // The ellipse piles by the chord method, and the smaller ones by Perram–Wertheim
+    // too (from the same settled tile).
+    let kinds = [
+        ("disks", ContactMethod::Chord),
+        ("ellipses", ContactMethod::Chord),
+        ("ellipses-pw", ContactMethod::PerramWertheim),
+    ];
+    let (mut disk_tile, mut ellipse_tile) = (None, None);
+    for (kind, method) in kinds {
+        let ellipses = kind != "disks";
+        let tile = if ellipses {
+            &mut ellipse_tile
+        } else {
+            &mut disk_tile
+        };
         for n in [TILE, 10 * TILE, 100 * TILE, 200 * TILE] {
             let name = format!("{kind}/{n}");
             let selected = ["1t", "2t"]
                 .iter()
                 .any(|t| wanted(&format!("pile/{name}/{t}")));
-            // (Ellipses up to 50,000 grains: 100,000 would take minutes to set up.)
-            if !selected || (!bench && n > 10 * TILE) || (ellipses && n > 100 * TILE) {
+            // (Ellipses up to 50,000 grains, 5,000 by Perram–Wertheim: 100,000 would
+            // take minutes to set up.)
+            let largest = if !bench || method == ContactMethod::PerramWertheim {
+                10 * TILE
+            } else if ellipses {
+                100 * TILE
+            } else {
+                200 * TILE
+            };
+            if !selected || n > largest {
                 continue;
             }
             let tile = tile.get_or_insert_with(|| settled_tile(ellipses, settle));
             // Tile, let the seams settle (on 2 threads), then time each thread count
             // from that state.
-            let mut sim = tiled_pile(tile, n / TILE, 2);
+            let mut sim = tiled_pile(tile, n / TILE, 2, method);
             sim.run(seams, seams, 0).unwrap();
             let settled = sim.state();
             for threads in [1usize, 2] {
