@@ -12,13 +12,14 @@
 //!    `v(t + dt) = v(t + dt/2) + dt/2 a(t + dt)`.
 //!
 //! The kick that closes a step and the drift that opens the next are one pass over the
-//! grains ([`pass`]), one parallel loop: a run of steps has two loops a step (pairs,
-//! then kick and drift), each a point where the threads wait for each other.
+//! grains ([`pass`]), each grain kicked, drifted and packed in turn, one parallel
+//! loop: a run of steps has two loops a step (pairs, then kick and drift), each a
+//! point where the threads wait for each other.
 
 use crate::math::{unit, Real, Vector};
 use crate::parallel::{chunked, Executor};
 use crate::shape::Ellipse;
-use crate::world::pairs::{Grain, GrainArrays, Incidence, PairForce};
+use crate::world::pairs::{Grain, Incidence, PairForce};
 use crate::world::particles::Particles;
 use crate::world::spec::ShapeKind;
 
@@ -85,6 +86,7 @@ pub fn pass(
     let (inverse_mass, inverse_inertia) = (&p.inverse_mass, &p.inverse_inertia);
     let (shape, bonded) = (&p.shape, &p.bonded);
     let (semi_axes, material) = (&p.semi_axes, &p.material);
+    let ellipses = p.any_ellipse;
     chunked!(
         exec,
         n,
@@ -126,25 +128,23 @@ pub fn pass(
                 material: part(material, base, len),
                 shape: part(shape, base, len),
                 bonded: part(bonded, base, len),
+                ellipses,
             };
-            let not_finite = kick.and_then(|Kick { forces, dt, field }| {
-                let half = 0.5 * dt;
-                // One loop for each source of the sums, compiled with the source known.
-                let finite = match forces {
+            let drift = drift.map(|d| (d.dt, part(d.since, base, len), d.limit));
+            // One loop for each source of the sums, compiled with the source known.
+            let (not_finite, moved) = match kick {
+                None => chunk.each(None::<(fn(usize) -> (Vector, Real), _, _)>, drift),
+                Some(Kick { forces, dt, field }) => match forces {
                     Forces::Summed => {
                         let (force, torque) = (part(force, base, len), part(torque, base, len));
-                        chunk.kick(|k| (force[k], torque[k]), field, half)
+                        chunk.each(Some((|k| (force[k], torque[k]), field, 0.5 * dt)), drift)
                     }
                     Forces::Gather(pair_forces, incidence) => {
-                        chunk.kick(|k| incidence.sum(pair_forces, base + k), field, half)
+                        let sums = |k| incidence.sum(pair_forces, base + k);
+                        chunk.each(Some((sums, field, 0.5 * dt)), drift)
                     }
-                };
-                // (Before the drift moves the grains on.)
-                (!finite).then(|| chunk.first_not_finite()).flatten()
-            });
-            let moved = drift.is_some_and(|Drift { dt, since, limit }| {
-                chunk.drift(dt, part(since, base, len), limit)
-            });
+                },
+            };
             (not_finite.map(|k| base + k), moved)
         },
         |(a, m): (Option<usize>, bool), (b, o)| (a.or(b), m | o)
@@ -168,104 +168,113 @@ struct GrainChunk<'a> {
     material: &'a [u32],
     shape: &'a [ShapeKind],
     bonded: &'a [bool],
+    /// Whether the scene has an ellipse ([`Particles::any_ellipse`]).
+    ellipses: bool,
 }
 
+/// The kick of a chunk: the contact force and torque on grain `k` of the chunk as
+/// `sums(k)`, the field, half the kick's time step.
+type ChunkKick<S> = Option<(S, Vector, Real)>;
+
+/// The drift of a chunk: the time step, the chunk's part of [`Drift::since`], the limit.
+type ChunkDrift<'a> = Option<(Real, &'a [Vector], Real)>;
+
 impl GrainChunk<'_> {
-    /// Drifts the free grains of the chunk (see [`Drift`]) and packs every grain of it,
-    /// `since` being the chunk's part of [`Drift::since`]. Returns whether a grain ended
-    /// farther than `sqrt(limit)` from its position in `since`.
+    /// [`GrainChunk::grains`], compiled once for each of `kick` and `drift` there or not.
     #[inline(always)]
-    fn drift(&mut self, dt: Real, since: &[Vector], limit: Real) -> bool {
-        let half = 0.5 * dt;
-        let len = self.velocity.len();
-        let velocity = &mut self.velocity[..len];
-        let (omega, position) = (&mut self.omega[..len], &mut self.position[..len]);
-        let (angle, axis) = (&mut self.angle[..len], &mut self.axis[..len]);
-        let ellipse = &mut self.ellipse[..len];
-        let (acceleration, alpha) = (&self.acceleration[..len], &self.angular_acceleration[..len]);
-        let (shape, bonded) = (&self.shape[..len], &self.bonded[..len]);
-        let since = &since[..len];
-        let mut moved = false;
-        for k in 0..len {
-            if bonded[k] {
-                continue;
-            }
-            let v = velocity[k] + acceleration[k] * half;
-            let w = omega[k] + alpha[k] * half;
-            velocity[k] = v;
-            omega[k] = w;
-            position[k] += v * dt;
-            angle[k] += w * dt;
-            moved |= (position[k] - since[k]).norm_squared() > limit;
-            ellipse[k].center = position[k];
-            // A disk's contacts never read its axis: skip the sin/cos.
-            if shape[k] == ShapeKind::Ellipse {
-                axis[k] = unit(angle[k]);
-                ellipse[k].axis = axis[k];
-            }
+    fn each<S: Fn(usize) -> (Vector, Real)>(
+        &mut self,
+        kick: ChunkKick<S>,
+        drift: ChunkDrift,
+    ) -> (Option<usize>, bool) {
+        match (kick, drift) {
+            (Some(kick), Some(drift)) => self.grains(Some(kick), Some(drift)),
+            (Some(kick), None) => self.grains(Some(kick), None),
+            (None, Some(drift)) => self.grains(None::<(S, _, _)>, Some(drift)),
+            (None, None) => (None, false),
         }
-        let arrays = GrainArrays {
-            position,
-            velocity,
-            omega,
-            acceleration,
-            angular_acceleration: alpha,
-            semi_axes: self.semi_axes,
-            material: self.material,
-            shape,
-        };
-        Grain::pack(&mut self.grains[..len], &arrays, half);
-        moved
     }
 
-    /// Kicks the free grains of the chunk, the contact force and torque on grain `k`
-    /// being `sums(k)`. Returns whether every free grain is finite.
+    /// Kicks the free grains of the chunk (`kick`), then drifts them (`drift`, see
+    /// [`Drift`]) and packs every grain of it, one grain after the other. Returns the
+    /// first free grain whose state is not finite after the kick, if any, and whether
+    /// the drift moved a grain farther than `sqrt(limit)` from its position in `since`.
+    ///
+    /// NOTE: one loop over the grains, not a loop for each of the kick, the drift and
+    /// the packing: each grain's state is loaded once and stays in registers, and at
+    /// 50,000 grains (past L2) the arrays are streamed once a step instead of up to
+    /// three times.
     // `x - x` below is the finiteness test, not a slip (see the comment there).
     #[allow(clippy::eq_op)]
     #[inline(always)]
-    fn kick(&mut self, sums: impl Fn(usize) -> (Vector, Real), field: Vector, half: Real) -> bool {
+    fn grains<S: Fn(usize) -> (Vector, Real)>(
+        &mut self,
+        kick: ChunkKick<S>,
+        drift: ChunkDrift,
+    ) -> (Option<usize>, bool) {
         let len = self.velocity.len();
         let (acceleration, alpha) = (
             &mut self.acceleration[..len],
             &mut self.angular_acceleration[..len],
         );
         let (velocity, omega) = (&mut self.velocity[..len], &mut self.omega[..len]);
+        let (position, angle) = (&mut self.position[..len], &mut self.angle[..len]);
+        let (axis, ellipse) = (&mut self.axis[..len], &mut self.ellipse[..len]);
+        let grains = &mut self.grains[..len];
         let (inverse_mass, inverse_inertia) =
             (&self.inverse_mass[..len], &self.inverse_inertia[..len]);
-        let (position, angle, bonded) = (
-            &self.position[..len],
-            &self.angle[..len],
-            &self.bonded[..len],
-        );
-        // `x - x` is 0 for a finite `x` and NaN otherwise, so the sum of these over
-        // the chunk is 0 exactly when every grain is finite (no branch per grain).
-        let (mut check, mut check_angle) = (Vector::zeros(), 0.0);
+        let (semi_axes, material) = (&self.semi_axes[..len], &self.material[..len]);
+        let (shape, bonded) = (&self.shape[..len], &self.bonded[..len]);
+        let since = drift.map(|(_, since, _)| &since[..len]);
+        let (mut first, mut moved) = (None, false);
         for k in 0..len {
-            if bonded[k] {
-                continue;
+            if !bonded[k] {
+                let (mut v, mut w) = (velocity[k], omega[k]);
+                let (mut a, mut al) = (acceleration[k], alpha[k]);
+                if let Some((sums, field, half)) = &kick {
+                    let (f, t) = sums(k);
+                    a = f * inverse_mass[k] + *field;
+                    al = t * inverse_inertia[k];
+                    acceleration[k] = a;
+                    alpha[k] = al;
+                    (v, w) = (v + a * *half, w + al * *half);
+                    // `x - x` is 0 for a finite `x` and NaN otherwise (no test per
+                    // component).
+                    let (x, th) = (position[k], angle[k]);
+                    let check = (x - x) + (v - v);
+                    if check.x + check.y + (th - th) + (w - w) != 0.0 {
+                        first.get_or_insert(k);
+                    }
+                }
+                if let (Some((dt, _, limit)), Some(since)) = (drift, since) {
+                    let half = 0.5 * dt;
+                    (v, w) = (v + a * half, w + al * half);
+                    position[k] += v * dt;
+                    angle[k] += w * dt;
+                    moved |= (position[k] - since[k]).norm_squared() > limit;
+                    // A disk's contacts never read its axis: skip the sin/cos. Nor does
+                    // a disk-only scene read a disk's `ellipse` entry: skip that stream
+                    // (48 B a grain) there.
+                    if shape[k] == ShapeKind::Ellipse {
+                        axis[k] = unit(angle[k]);
+                        ellipse[k].center = position[k];
+                        ellipse[k].axis = axis[k];
+                    } else if self.ellipses {
+                        ellipse[k].center = position[k];
+                    }
+                }
+                velocity[k] = v;
+                omega[k] = w;
             }
-            let (f, t) = sums(k);
-            let a = f * inverse_mass[k] + field;
-            let al = t * inverse_inertia[k];
-            acceleration[k] = a;
-            alpha[k] = al;
-            let (v, w) = (velocity[k] + a * half, omega[k] + al * half);
-            velocity[k] = v;
-            omega[k] = w;
-            check += (position[k] - position[k]) + (v - v);
-            check_angle += (angle[k] - angle[k]) + (w - w);
+            if let Some((dt, _, _)) = drift {
+                grains[k] = Grain::new(
+                    (position[k], velocity[k], omega[k]),
+                    (acceleration[k], alpha[k]),
+                    (semi_axes[k], material[k], shape[k]),
+                    0.5 * dt,
+                );
+            }
         }
-        (check.x + check.y + check_angle) == 0.0
-    }
-
-    /// The first free grain of the chunk whose state is not finite.
-    fn first_not_finite(&self) -> Option<usize> {
-        (0..self.velocity.len()).find(|&k| {
-            let (x, v) = (self.position[k], self.velocity[k]);
-            let finite = [x.x, x.y, v.x, v.y, self.angle[k], self.omega[k]]
-                .iter()
-                .all(|c| c.is_finite());
-            !self.bonded[k] && !finite
-        })
+        (first, moved)
     }
 }

@@ -163,16 +163,34 @@ impl Grain {
         let (semi_axes, material, shape) =
             (&a.semi_axes[..len], &a.material[..len], &a.shape[..len]);
         for (k, g) in grains.iter_mut().enumerate() {
-            *g = Grain {
-                position: position[k],
-                velocity: velocity[k],
-                predicted: velocity[k] + acceleration[k] * half,
-                omega: omega[k],
-                predicted_omega: omega[k] + alpha[k] * half,
-                radius: semi_axes[k][0],
-                material: material[k],
-                disk: shape[k] == ShapeKind::Disk,
-            };
+            *g = Grain::new(
+                (position[k], velocity[k], omega[k]),
+                (acceleration[k], alpha[k]),
+                (semi_axes[k], material[k], shape[k]),
+                half,
+            );
+        }
+    }
+
+    /// The record of a grain at `(position, velocity, omega)`, half-step velocities,
+    /// with `(acceleration, angular acceleration)` at the start of the step and
+    /// `(semi-axes, material, shape)`, `half` being half the time step.
+    #[inline(always)]
+    pub fn new(
+        (position, velocity, omega): (Vector, Vector, Real),
+        (acceleration, alpha): (Vector, Real),
+        (semi_axes, material, shape): ([Real; 2], u32, ShapeKind),
+        half: Real,
+    ) -> Self {
+        Grain {
+            position,
+            velocity,
+            predicted: velocity + acceleration * half,
+            omega,
+            predicted_omega: omega + alpha * half,
+            radius: semi_axes[0],
+            material,
+            disk: shape == ShapeKind::Disk,
         }
     }
 

@@ -26,8 +26,12 @@ pub struct Particles {
     pub axis: Vec<Vector>,
     /// Each grain as the contact kernels take it, kept in step with `position` and
     /// `axis` (by the drift, `integrate::pass`): the ellipse, or a disk as the circle
-    /// `a = b = r` with axis `+x`. The pair loop reads these in place.
+    /// `a = b = r` with axis `+x`. The pair loop reads these in place. Only pairs with
+    /// an ellipse read them, so a disk's is kept in step only if `any_ellipse` (use
+    /// [`Particles::shape`] for a grain's shape).
     pub ellipse: Vec<Ellipse>,
+    /// Whether any grain is an ellipse.
+    pub any_ellipse: bool,
     /// Velocities [m/s].
     pub velocity: Vec<Vector>,
     /// Angular velocities [rad/s].
@@ -75,6 +79,7 @@ impl Particles {
             angle: Vec::with_capacity(n),
             axis: Vec::with_capacity(n),
             ellipse: Vec::with_capacity(n),
+            any_ellipse: (spec.particles.iter()).any(|s| s.shape == ShapeKind::Ellipse),
             velocity: Vec::with_capacity(n),
             omega: Vec::with_capacity(n),
             acceleration: vec![Vector::zeros(); n],
