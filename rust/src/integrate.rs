@@ -70,8 +70,8 @@ pub struct Drift<'a> {
 
 /// One pass over the grains: the `kick` that closes a step, then the `drift` that opens
 /// the next, either or both, one parallel loop (each grain's kick and drift follow each
-/// other; no grain reads another's). The drift packs the grains into `grains`
-/// (`p.len()` of them). Returns the first free grain whose state is no longer finite
+/// other; no grain reads another's). The drift packs the grains' state into `grains`
+/// (`p.len()` of them, packed whole before, `Grain::pack`; `Grain::moved`). Returns the first free grain whose state is no longer finite
 /// after the kick, if any, and whether the drift moved a grain beyond the broadphase's
 /// limit.
 pub fn pass(
@@ -85,7 +85,6 @@ pub fn pass(
     let (force, torque) = (&p.force, &p.torque);
     let (inverse_mass, inverse_inertia) = (&p.inverse_mass, &p.inverse_inertia);
     let (shape, bonded) = (&p.shape, &p.bonded);
-    let (semi_axes, material) = (&p.semi_axes, &p.material);
     let ellipses = p.any_ellipse;
     chunked!(
         exec,
@@ -124,8 +123,6 @@ pub fn pass(
                 grains: &mut grains[..len],
                 inverse_mass: part(inverse_mass, base, len),
                 inverse_inertia: part(inverse_inertia, base, len),
-                semi_axes: part(semi_axes, base, len),
-                material: part(material, base, len),
                 shape: part(shape, base, len),
                 bonded: part(bonded, base, len),
                 ellipses,
@@ -164,8 +161,6 @@ struct GrainChunk<'a> {
     grains: &'a mut [Grain],
     inverse_mass: &'a [Real],
     inverse_inertia: &'a [Real],
-    semi_axes: &'a [[Real; 2]],
-    material: &'a [u32],
     shape: &'a [ShapeKind],
     bonded: &'a [bool],
     /// Whether the scene has an ellipse ([`Particles::any_ellipse`]).
@@ -196,7 +191,7 @@ impl GrainChunk<'_> {
     }
 
     /// Kicks the free grains of the chunk (`kick`), then drifts them (`drift`, see
-    /// [`Drift`]) and packs every grain of it, one grain after the other. Returns the
+    /// [`Drift`]) and packs every grain's state, one grain after the other. Returns the
     /// first free grain whose state is not finite after the kick, if any, and whether
     /// the drift moved a grain farther than `sqrt(limit)` from its position in `since`.
     ///
@@ -223,7 +218,6 @@ impl GrainChunk<'_> {
         let grains = &mut self.grains[..len];
         let (inverse_mass, inverse_inertia) =
             (&self.inverse_mass[..len], &self.inverse_inertia[..len]);
-        let (semi_axes, material) = (&self.semi_axes[..len], &self.material[..len]);
         let (shape, bonded) = (&self.shape[..len], &self.bonded[..len]);
         let since = drift.map(|(_, since, _)| &since[..len]);
         let (mut first, mut moved) = (None, false);
@@ -267,10 +261,9 @@ impl GrainChunk<'_> {
                 omega[k] = w;
             }
             if let Some((dt, _, _)) = drift {
-                grains[k] = Grain::new(
+                grains[k].moved(
                     (position[k], velocity[k], omega[k]),
                     (acceleration[k], alpha[k]),
-                    (semi_axes[k], material[k], shape[k]),
                     0.5 * dt,
                 );
             }

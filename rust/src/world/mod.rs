@@ -123,7 +123,7 @@ impl World {
             grid: Grid::new(skin),
             keys: Vec::new(),
             scratch: Scratch::default(),
-            // Packed by each step's drift (and `pack` for the first forces).
+            // Packed whole by `pack` here, their state then by each step's drift.
             grains: vec![Grain::default(); n],
             pair_forces: Vec::new(),
             incidence: Incidence::default(),
@@ -131,7 +131,10 @@ impl World {
         };
         world.rebuild_pairs();
         match &spec.resume {
-            Some(r) => world.resume(spec, r),
+            Some(r) => {
+                world.resume(spec, r);
+                world.pack();
+            }
             None => {
                 world.pack();
                 world.preload(spec);
@@ -330,7 +333,7 @@ impl World {
     }
 
     /// Packs the grains for the pair loop (`pairs::Grain`) outside a step (a step's
-    /// drift packs them).
+    /// drift packs their state, `Grain::moved`, the rest of each record fixed).
     fn pack(&mut self) {
         let p = &self.particles;
         let half = 0.5 * self.dt;

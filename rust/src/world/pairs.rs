@@ -163,35 +163,36 @@ impl Grain {
         let (semi_axes, material, shape) =
             (&a.semi_axes[..len], &a.material[..len], &a.shape[..len]);
         for (k, g) in grains.iter_mut().enumerate() {
-            *g = Grain::new(
+            *g = Grain {
+                radius: semi_axes[k][0],
+                material: material[k],
+                disk: shape[k] == ShapeKind::Disk,
+                ..Grain::default()
+            };
+            g.moved(
                 (position[k], velocity[k], omega[k]),
                 (acceleration[k], alpha[k]),
-                (semi_axes[k], material[k], shape[k]),
                 half,
             );
         }
     }
 
-    /// The record of a grain at `(position, velocity, omega)`, half-step velocities,
-    /// with `(acceleration, angular acceleration)` at the start of the step and
-    /// `(semi-axes, material, shape)`, `half` being half the time step.
+    /// Sets the grain's state (the rest of the record is fixed from [`Grain::pack`]
+    /// on) to `(position, velocity, omega)`, half-step velocities, with
+    /// `(acceleration, angular acceleration)` at the start of the step, `half` being
+    /// half the time step.
     #[inline(always)]
-    pub fn new(
+    pub fn moved(
+        &mut self,
         (position, velocity, omega): (Vector, Vector, Real),
         (acceleration, alpha): (Vector, Real),
-        (semi_axes, material, shape): ([Real; 2], u32, ShapeKind),
         half: Real,
-    ) -> Self {
-        Grain {
-            position,
-            velocity,
-            predicted: velocity + acceleration * half,
-            omega,
-            predicted_omega: omega + alpha * half,
-            radius: semi_axes[0],
-            material,
-            disk: shape == ShapeKind::Disk,
-        }
+    ) {
+        self.position = position;
+        self.velocity = velocity;
+        self.predicted = velocity + acceleration * half;
+        self.omega = omega;
+        self.predicted_omega = omega + alpha * half;
     }
 
     /// The disk of a disk grain.
@@ -592,7 +593,9 @@ impl Incidence {
     /// pair order. Every pair is added without a test: one that does not touch gives
     /// zeros, and adding a zero leaves the sum bit for bit as [`evaluate_all`] has it
     /// (a sum that starts at +0 never becomes -0, and `x + 0 = x` otherwise).
-    #[inline]
+    // NOTE: inlined into the kick's loop, which otherwise calls it per grain and
+    // reloads the list's fields each time.
+    #[inline(always)]
     pub fn sum(&self, forces: &[PairForce], k: usize) -> (Vector, Real) {
         let (mut force, mut torque) = (Vector::zeros(), 0.0);
         let columns = self.start[k] as usize..self.start[k + 1] as usize;
