@@ -459,4 +459,41 @@ mod tests {
         assert_eq!(touching, vec![(0, 2), (1, 2)]);
         assert!(p.velocity[2].norm() < 1e-3);
     }
+
+    #[test]
+    fn a_disk_is_kept_as_an_ellipse_entry_only_in_a_scene_with_ellipses() {
+        use crate::contact::Shape;
+        use crate::math::unit;
+        // A disk leaning on an ellipse on the floor (the pair reads the disk's entry),
+        // then the disk alone (nothing reads it).
+        let disk = ParticleSpec::disk(Vector::new(0.0, 0.0105), 0.01);
+        let ellipse = ParticleSpec::ellipse(Vector::new(0.0195, 0.0101), 0.012, 0.01, 0.3);
+        let floor = WallSpec {
+            point: Vector::zeros(),
+            normal: Vector::new(0.0, 1.0),
+            material: 0,
+        };
+        let material = Material::from_row([20.0, 3.0e4, 1.0e4, 5.0, 5.0, 0.5]);
+        let mixed = SceneSpec::new(vec![disk, ellipse], vec![floor], material, 1e-4);
+        let mut world = World::new(&mixed, Some(1)).unwrap();
+        world.advance(200).unwrap();
+        let p = &world.particles;
+        assert!(p.any_ellipse);
+        assert!(p.position[0] != disk.position);
+        for k in 0..2 {
+            assert_eq!(p.ellipse[k].center, p.position[k]);
+        }
+        assert_eq!(p.ellipse[1].axis, unit(p.angle[1]));
+        let alone = SceneSpec::new(vec![disk], vec![floor], material, 1e-4);
+        let mut world = World::new(&alone, Some(1)).unwrap();
+        world.advance(200).unwrap();
+        let p = &world.particles;
+        assert!(!p.any_ellipse);
+        assert!(p.position[0] != disk.position);
+        // The disk's shape is built from its position, not from the entry.
+        let Shape::Disk(d) = p.shape(0) else {
+            panic!("a disk")
+        };
+        assert_eq!(d.center, p.position[0]);
+    }
 }
