@@ -123,7 +123,7 @@ impl World {
             grid: Grid::new(skin),
             keys: Vec::new(),
             scratch: Scratch::default(),
-            // Packed by each step's drift (and `pack` for the first forces).
+            // Packed whole by `pack` here, their state then by each step's drift.
             grains: vec![Grain::default(); n],
             pair_forces: Vec::new(),
             incidence: Incidence::default(),
@@ -131,7 +131,10 @@ impl World {
         };
         world.rebuild_pairs();
         match &spec.resume {
-            Some(r) => world.resume(spec, r),
+            Some(r) => {
+                world.resume(spec, r);
+                world.pack();
+            }
             None => {
                 world.pack();
                 world.preload(spec);
@@ -330,7 +333,7 @@ impl World {
     }
 
     /// Packs the grains for the pair loop (`pairs::Grain`) outside a step (a step's
-    /// drift packs them).
+    /// drift packs their state, `Grain::moved`, the rest of each record fixed).
     fn pack(&mut self) {
         let p = &self.particles;
         let half = 0.5 * self.dt;
@@ -455,5 +458,42 @@ mod tests {
             .collect();
         assert_eq!(touching, vec![(0, 2), (1, 2)]);
         assert!(p.velocity[2].norm() < 1e-3);
+    }
+
+    #[test]
+    fn a_disk_is_kept_as_an_ellipse_entry_only_in_a_scene_with_ellipses() {
+        use crate::contact::Shape;
+        use crate::math::unit;
+        // A disk leaning on an ellipse on the floor (the pair reads the disk's entry),
+        // then the disk alone (nothing reads it).
+        let disk = ParticleSpec::disk(Vector::new(0.0, 0.0105), 0.01);
+        let ellipse = ParticleSpec::ellipse(Vector::new(0.0195, 0.0101), 0.012, 0.01, 0.3);
+        let floor = WallSpec {
+            point: Vector::zeros(),
+            normal: Vector::new(0.0, 1.0),
+            material: 0,
+        };
+        let material = Material::from_row([20.0, 3.0e4, 1.0e4, 5.0, 5.0, 0.5]);
+        let mixed = SceneSpec::new(vec![disk, ellipse], vec![floor], material, 1e-4);
+        let mut world = World::new(&mixed, Some(1)).unwrap();
+        world.advance(200).unwrap();
+        let p = &world.particles;
+        assert!(p.any_ellipse);
+        assert!(p.position[0] != disk.position);
+        for k in 0..2 {
+            assert_eq!(p.ellipse[k].center, p.position[k]);
+        }
+        assert_eq!(p.ellipse[1].axis, unit(p.angle[1]));
+        let alone = SceneSpec::new(vec![disk], vec![floor], material, 1e-4);
+        let mut world = World::new(&alone, Some(1)).unwrap();
+        world.advance(200).unwrap();
+        let p = &world.particles;
+        assert!(!p.any_ellipse);
+        assert!(p.position[0] != disk.position);
+        // The disk's shape is built from its position, not from the entry.
+        let Shape::Disk(d) = p.shape(0) else {
+            panic!("a disk")
+        };
+        assert_eq!(d.center, p.position[0]);
     }
 }
