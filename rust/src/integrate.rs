@@ -71,9 +71,9 @@ pub struct Drift<'a> {
 /// One pass over the grains: the `kick` that closes a step, then the `drift` that opens
 /// the next, either or both, one parallel loop (each grain's kick and drift follow each
 /// other; no grain reads another's). The drift packs the grains' state into `grains`
-/// (`p.len()` of them, packed whole before, `Grain::pack`; `Grain::moved`). Returns the first free grain whose state is no longer finite
-/// after the kick, if any, and whether the drift moved a grain beyond the broadphase's
-/// limit.
+/// (`p.len()` of them, packed whole before by `Grain::pack`; `Grain::moved`). Returns
+/// the first free grain whose state is no longer finite after the kick, if any, and
+/// whether the drift moved a grain beyond the broadphase's limit.
 pub fn pass(
     p: &mut Particles,
     grains: &mut [Grain],
