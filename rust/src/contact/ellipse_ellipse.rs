@@ -82,7 +82,7 @@ impl Frame {
         let (cr, sr) = (f1.dot(&p.axis), f1.dot(&perp(p.axis)));
         // NOTE: reciprocals, not divisions, on this hot path: the rounding they add is
         // an eps-relative change of the inputs, inside the error model.
-        let (ia, ib) = (1.0 / q.a, 1.0 / q.b);
+        let (ia, ib) = (q.inv_a, q.inv_b);
         let l = [
             [cr * p.a * ia, sr * p.b * ia],
             [-sr * p.a * ib, cr * p.b * ib],

@@ -16,6 +16,11 @@ pub struct Ellipse {
     pub b: Real,
     /// Unit body x-axis, `(cos angle, sin angle)`.
     pub axis: Vector,
+    /// `1 / a` [1/m] (NOTE: kept, so that the chord method multiplies rather than
+    /// divides on its chain of dependent operations; set by the constructors).
+    pub inv_a: Real,
+    /// `1 / b` [1/m], as `inv_a`.
+    pub inv_b: Real,
 }
 
 impl Ellipse {
@@ -32,7 +37,14 @@ impl Ellipse {
     /// An ellipse from already valid parts (`axis` must be a unit vector).
     #[inline]
     pub fn new_unchecked(center: Vector, a: Real, b: Real, axis: Vector) -> Self {
-        Ellipse { center, a, b, axis }
+        Ellipse {
+            center,
+            a,
+            b,
+            axis,
+            inv_a: 1.0 / a,
+            inv_b: 1.0 / b,
+        }
     }
 
     /// The support function `h(u) = sqrt(a^2 (u.e1)^2 + b^2 (u.e2)^2)` for a unit `u`:
