@@ -56,6 +56,40 @@ impl Offset {
             dq: body(q.axis),
         }
     }
+
+    /// Whether the support functions separate `p` and `q` along the common normal of
+    /// the Perram–Wertheim contact function at `lambda = 1/2` (perram_wertheim.rs:
+    /// `n ∝ adj(A^-1 + B^-1) d`, `A^-1 = a^2 e1 e1^T + b^2 e2 e2^T` for each ellipse),
+    /// the exact contact normal for two equal ellipses and close to it for any two of
+    /// similar size: it separates the near misses that pass the center-line test
+    /// (measured on random 3:2 pairs of sizes +-10 %: 99 % of them; the four body axes
+    /// separate 30 %). A separating axis test, so never true for pairs that overlap
+    /// (to rounding at a tangency, which reports `Separated` anyway). `adj` is linear
+    /// on 2x2 matrices and `adj(A^-1) d = b^2 (d.e1) e1 + a^2 (d.e2) e2`, which reuses
+    /// the body-frame offsets; `n` is that over `a_p b_p`, a length, so that the test
+    /// has the magnitudes of the center-line test (finite for all valid sizes).
+    #[inline(always)]
+    fn separated_across(&self, p: &Ellipse, q: &Ellipse) -> bool {
+        let adj_d = |e: &Ellipse, de: Vector| {
+            e.axis * (e.b * e.b * de.x) + perp(e.axis) * (e.a * e.a * de.y)
+        };
+        let n = (adj_d(p, self.dp) + adj_d(q, self.dq)) * (p.inv_a * p.inv_b);
+        let h2 = |e: &Ellipse| {
+            let (u, v) = (e.a * n.dot(&e.axis), e.b * n.dot(&perp(e.axis)));
+            u * u + v * v
+        };
+        separates(n.dot(&self.d), h2(p), h2(q))
+    }
+}
+
+/// Whether the supports `sqrt(sa)`, `sqrt(sb)` of two shapes along an axis `n` (not
+/// normalised) are less than the projection `s = n . d` of their center offset, that
+/// is whether `n` separates them: `sqrt(sa) + sqrt(sb) < s`, squared twice to avoid the
+/// square roots: `r = s^2 - sa - sb > 0` and `4 sa sb < r^2`.
+#[inline(always)]
+fn separates(s: Real, sa: Real, sb: Real) -> bool {
+    let r = s * s - sa - sb;
+    r > 0.0 && 4.0 * sa * sb < r * r
 }
 
 /// Pair geometry in `p`'s scaled body frame (see the module doc).
@@ -196,11 +230,11 @@ fn parameter_pair(u0: Vector, x1: Vector, x2: Vector, r_u: Real) -> Option<(Real
 /// Contact of ellipses `p` and `q` by the chord method (DESIGN.md section 2).
 ///
 /// Cheap rejections first (bounding circles, then the support functions along the
-/// center line); then the real crossings of the two boundaries, the roots of the
-/// quartic of the module doc, found by Halley's method from good guesses and verified
-/// (else isolated between critical points), their values always evaluated from `V(t)`, so that
-/// every regime reaches the accuracy double precision allows (`docs/geometry.md` lists
-/// the measured errors).
+/// center line and, for a pair without `warm`, along a second axis); then the real
+/// crossings of the two boundaries, the roots of the quartic of the module doc, found
+/// by Halley's method from good guesses and verified (else isolated between critical
+/// points), their values always evaluated from `V(t)`, so that every regime reaches the
+/// accuracy double precision allows (`docs/geometry.md` lists the measured errors).
 ///
 /// With two crossings `P1, P2` the normal is perpendicular to the chord, oriented so
 /// that `normal . (c_q - c_p) > 0` (when that is exactly 0, from `p`'s center towards
@@ -235,15 +269,11 @@ pub fn ellipse_ellipse(
         return Proximity::Separated;
     }
     let o = Offset::new(p, q, d);
-    // Separating axis along the center line: sqrt(A) + sqrt(B) < |d|^2 with
-    // A = h_p(d)^2, B = h_q(d)^2 (h of the unnormalised d is |d| times h of the unit
-    // vector); squared twice to avoid the square roots: r = |d|^4 - A - B > 0 and
-    // 4 A B < r^2.
+    // Separating axis along the center line (h of the unnormalised d is |d| times h
+    // of the unit vector).
     let (hp1, hp2) = (p.a * o.dp.x, p.b * o.dp.y);
     let (hq1, hq2) = (q.a * o.dq.x, q.b * o.dq.y);
-    let (sa, sb) = (hp1 * hp1 + hp2 * hp2, hq1 * hq1 + hq2 * hq2);
-    let r = d2 * d2 - sa - sb;
-    if r > 0.0 && 4.0 * sa * sb < r * r {
+    if separates(d2, hp1 * hp1 + hp2 * hp2, hq1 * hq1 + hq2 * hq2) {
         return Proximity::Separated;
     }
     chord_method(p, q, d, warm)
@@ -293,6 +323,12 @@ fn chord_body(
 ) -> Proximity<EllipseContact> {
     // NOTE: recomputed rather than passed, so that the rejections keep it in registers.
     let o = Offset::new(p, q, d);
+    // A pair that did not touch at the last step is most often a near miss, which
+    // would take the full solve: one more separating axis first. (One that touched
+    // almost surely still does.)
+    if warm.is_none() && o.separated_across(p, q) {
+        return Proximity::Separated;
+    }
     let (frame, c) = Frame::new(p, q, &o);
     // Fast path: Halley from last step's crossings, else from the Padé approximant of
     // the quartic at the base point, else from its quadratic model at its minimum near
@@ -466,6 +502,7 @@ pub fn ellipse_disk(
 
 #[cfg(test)]
 mod tests {
+    use super::super::perram_wertheim;
     use super::*;
 
     fn ell(x: Real, y: Real, a: Real, b: Real, angle: Real) -> Ellipse {
@@ -688,6 +725,51 @@ mod tests {
             }
         }
         assert!(touching > 5_000, "{touching}");
+    }
+
+    #[test]
+    fn second_axis_separates_only_separated_pairs() {
+        // Pairs around touching (aspect 1-4, sizes within a factor 2) that pass the
+        // center-line test: the second axis must never separate one that the
+        // Perram–Wertheim contact function (exact, independent) finds touching, and
+        // it must separate most of the near misses.
+        let mut s = 2024u64;
+        let mut uniform = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        };
+        let (mut near, mut separated) = (0, 0);
+        for _ in 0..50_000 {
+            let (bp, bq) = (0.5 + 0.5 * uniform(), 0.5 + 0.5 * uniform());
+            let p = ell(0.3, -0.1, bp * (1.0 + 3.0 * uniform()), bp, 7.0 * uniform());
+            let q0 = ell(0.0, 0.0, bq * (1.0 + 3.0 * uniform()), bq, 7.0 * uniform());
+            let u = crate::math::unit(7.0 * uniform());
+            let reach = p.support(u) + q0.support(u);
+            let c = p.center + u * (reach * (0.6 + 0.4 * uniform()));
+            let q = Ellipse::new_unchecked(c, q0.a, q0.b, q0.axis);
+            let o = Offset::new(&p, &q, q.center - p.center);
+            let across = o.separated_across(&p, &q);
+            // Scaled by powers of 2 to the ends of the valid sizes: the same answer (no
+            // square under- or overflows).
+            for k in [(2.0 as Real).powi(-92), (2.0 as Real).powi(92)] {
+                let scaled =
+                    |e: &Ellipse| Ellipse::new_unchecked(e.center * k, e.a * k, e.b * k, e.axis);
+                let (sp, sq) = (scaled(&p), scaled(&q));
+                let so = Offset::new(&sp, &sq, sq.center - sp.center);
+                assert_eq!(so.separated_across(&sp, &sq), across);
+            }
+            match perram_wertheim(&p, &q, None) {
+                Proximity::Separated => {
+                    near += 1;
+                    separated += usize::from(across);
+                }
+                other => assert!(!across, "{p:?} {q:?} {other:?}"),
+            }
+        }
+        assert!(near > 1_000, "{near}");
+        assert!(separated * 10 > near * 9, "{separated} of {near}");
     }
 
     #[test]
