@@ -93,6 +93,7 @@ fn separates(s: Real, sa: Real, sb: Real) -> bool {
 }
 
 /// Pair geometry in `p`'s scaled body frame (see the module doc).
+#[derive(Clone, Copy)]
 struct Frame {
     /// `q`'s center in `q`'s scaled body frame, relative to `p`'s center.
     w: Vector,
@@ -340,34 +341,18 @@ fn chord_body(
     if fast.is_none() {
         fast = from(pade_guesses(&c));
     }
-    if fast.is_none() {
-        fast = from(pair_guesses(&c));
-    }
-    let (t1, t2, crossings) = match fast {
-        Some((t1, t2)) => (t1, t2, 2),
-        None => {
-            let (roots, n) = quartic_real_roots(&c, &|t| {
-                let (p, half_slope) = frame.eval(t);
-                (p, 2.0 * half_slope)
-            });
-            match n {
-                0 => {
-                    // No crossing: nested iff one center lies inside the other ellipse.
-                    let dn = Vector::new(o.dp.x / p.a, o.dp.y / p.b);
-                    return if dn.norm_squared() < 1.0 || frame.w.norm_squared() < 1.0 {
-                        Proximity::Contained
-                    } else {
-                        Proximity::Separated
-                    };
-                }
-                4 => {
-                    let (t1, t2) = four_crossing_fallback(&frame, p, &roots);
-                    (t1, t2, 4)
-                }
-                // n is even (P has the sign of c4 at both ends); 2 here.
-                _ => (roots[0], roots[1], 2),
-            }
-        }
+    let found = match fast {
+        Some((t1, t2)) => Some((t1, t2, 2)),
+        None => slow_crossings(frame, c, p),
+    };
+    let Some((t1, t2, crossings)) = found else {
+        // No crossing: nested iff one center lies inside the other ellipse.
+        let dn = Vector::new(o.dp.x / p.a, o.dp.y / p.b);
+        return if dn.norm_squared() < 1.0 || frame.w.norm_squared() < 1.0 {
+            Proximity::Contained
+        } else {
+            Proximity::Separated
+        };
     };
 
     // The chord in the scaled frame, without cancellation as t1 -> t2: with
@@ -410,6 +395,32 @@ fn chord_body(
         chord: [p.center + c1, p.center + c2],
         crossings,
     })
+}
+
+/// The crossings, and their count, where the fast guesses failed: Halley's method from
+/// the quadratic model's guesses, else the full solve (with the four-crossing
+/// fallback); `None` if there is no crossing.
+/// NOTE: out of line, and given the frame and the coefficients by value: the
+/// references to them that the calls here take would otherwise keep them in memory on
+/// the fast path too (stored there on every call).
+#[inline(never)]
+fn slow_crossings(frame: Frame, c: [Real; 5], p: &Ellipse) -> Option<(Real, Real, u8)> {
+    if let Some((t1, t2)) = pair_guesses(&c).and_then(|(a, b)| two_crossings(&frame, &c, a, b)) {
+        return Some((t1, t2, 2));
+    }
+    let (roots, n) = quartic_real_roots(&c, &|t| {
+        let (p, half_slope) = frame.eval(t);
+        (p, 2.0 * half_slope)
+    });
+    match n {
+        0 => None,
+        4 => {
+            let (t1, t2) = four_crossing_fallback(&frame, p, &roots);
+            Some((t1, t2, 4))
+        }
+        // n is even (P has the sign of c4 at both ends); 2 here.
+        _ => Some((roots[0], roots[1], 2)),
+    }
 }
 
 /// Guesses for the crossings from last step's crossings `pts` (world frame).
