@@ -286,7 +286,8 @@ pub fn ellipse_ellipse(
 /// compiled for AVX too and that copy is taken: the three-operand instructions drop
 /// most of the register copies of the SSE2 baseline, while every arithmetic operation
 /// stays the same IEEE operation (AVX adds no fused multiply-add), so both copies give
-/// the same results bit for bit.
+/// the same results bit for bit. (A copy for AVX-512VL, whose 32 registers take a
+/// third of the stack traffic off, measured 5 % slower on the step bench.)
 #[inline(never)]
 fn chord_method(
     p: &Ellipse,
