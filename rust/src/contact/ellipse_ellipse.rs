@@ -517,6 +517,16 @@ mod tests {
     use super::super::perram_wertheim;
     use super::*;
 
+    /// Uniform numbers in [0, 1) from a 64-bit LCG seeded with `seed`.
+    fn uniform_stream(mut s: u64) -> impl FnMut() -> Real {
+        move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        }
+    }
+
     fn ell(x: Real, y: Real, a: Real, b: Real, angle: Real) -> Ellipse {
         Ellipse::new(Vector::new(x, y), a, b, angle).unwrap()
     }
@@ -693,13 +703,7 @@ mod tests {
         }
         // Pairs from touching to crossed (overlaps up to half the support sum, aspect
         // 1-6), cold and warm-started from the chord of a slightly different pose.
-        let mut s = 12345u64;
-        let mut uniform = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        };
+        let mut uniform = uniform_stream(12345);
         let mut touching = 0;
         for _ in 0..20_000 {
             let b = 0.2 + uniform();
@@ -745,13 +749,7 @@ mod tests {
         // center-line test: the second axis must never separate one that the
         // Perram–Wertheim contact function (exact, independent) finds touching, and
         // it must separate most of the near misses.
-        let mut s = 2024u64;
-        let mut uniform = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        };
+        let mut uniform = uniform_stream(2024);
         let (mut near, mut separated) = (0, 0);
         for _ in 0..50_000 {
             let (bp, bq) = (0.5 + 0.5 * uniform(), 0.5 + 0.5 * uniform());
