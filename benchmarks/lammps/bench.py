@@ -243,60 +243,57 @@ def cmd_timing(args) -> None:
         pile = settled_pile(args.out, n)
         steps = steps_for(n) if args.steps is None else args.steps
         for workers in args.workers:
-            for engine in args.engines:
-                wall, cpu = [], []
-                for rep in range(args.repeats):
+            # The engines take turns within each repeat (LAMMPS, deem, LAMMPS, ...): the
+            # VM's speed drifts within a minute, so a ratio is taken within each turn
+            # and the table gives the median of those ratios.
+            wall = {e: [] for e in args.engines}
+            cpu = {e: [] for e in args.engines}
+            for rep in range(args.repeats):
+                for engine in args.engines:
                     load = os.getloadavg()[0]
+                    common = dict(gravity=GRAVITY, dt=DT, steps=steps, shaking=SHAKING)
                     if engine == "lammps":
-                        run = lh.simulate(
-                            args.out / f"timing_{n}_{workers}",
-                            pile,
-                            MATERIAL,
-                            gravity=GRAVITY,
-                            dt=DT,
-                            steps=steps,
-                            shaking=SHAKING,
-                            ranks=workers,
-                        )
+                        workdir = args.out / f"timing_{n}_{workers}"
+                        run = lh.simulate(workdir, pile, MATERIAL, ranks=workers, **common)
                     else:
-                        run = deem_side.simulate(
-                            pile,
-                            MATERIAL,
-                            gravity=GRAVITY,
-                            dt=DT,
-                            steps=steps,
-                            shaking=SHAKING,
-                            threads=workers,
-                        )
-                    wall.append(run.ns_per_particle_step())
-                    cpu.append(run.cpu_ns_per_particle_step())
+                        run = deem_side.simulate(pile, MATERIAL, threads=workers, **common)
+                    wall[engine].append(run.ns_per_particle_step())
+                    cpu[engine].append(run.cpu_ns_per_particle_step())
                     print(
                         f"{engine} n={n} workers={workers} rep={rep}: "
-                        f"{wall[-1]:.1f} ns/particle-step wall, "
-                        f"{cpu[-1]:.1f} CPU per worker (load {load:.1f})",
+                        f"{wall[engine][-1]:.1f} ns/particle-step wall, "
+                        f"{cpu[engine][-1]:.1f} CPU per worker (load {load:.1f})",
                         flush=True,
                     )
+            ratios = (
+                sorted(a / b for a, b in zip(wall["lammps"], wall["deem"]))
+                if {"lammps", "deem"} <= wall.keys()
+                else []
+            )
+            for engine in args.engines:
                 rows.append(
                     {
                         "engine": engine,
                         "n": n,
                         "workers": workers,
                         "steps": steps,
-                        "wall_ns": sorted(wall),
-                        "cpu_ns": sorted(cpu),
+                        "wall_ns": sorted(wall[engine]),
+                        "cpu_ns": sorted(cpu[engine]),
+                        "lammps_over_deem": ratios,
                     }
                 )
     print(
         "\n| engine | N | workers | steps | ns/particle-step, wall: median (min-max) "
-        "| CPU per worker: median (min-max) |"
+        "| CPU per worker: median (min-max) | LAMMPS / deem, per turn: median (min-max) |"
     )
-    print("|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|")
     for row in rows:
-        w, c = row["wall_ns"], row["cpu_ns"]
+        w, c, r = row["wall_ns"], row["cpu_ns"], row["lammps_over_deem"]
+        ratio = f"{statistics.median(r):.2f} ({r[0]:.2f}-{r[-1]:.2f})" if r else ""
         print(
             f"| {row['engine']} | {row['n']} | {row['workers']} | {row['steps']} | "
             f"{statistics.median(w):.0f} ({w[0]:.0f}-{w[-1]:.0f}) | "
-            f"{statistics.median(c):.0f} ({c[0]:.0f}-{c[-1]:.0f}) |"
+            f"{statistics.median(c):.0f} ({c[0]:.0f}-{c[-1]:.0f}) | {ratio} |"
         )
     (args.out / "timing.json").write_text(json.dumps(rows, indent=1))
 
