@@ -98,12 +98,6 @@ pub fn shape_contact_warm(
     shape_contact_by(p, q, ContactMethod::Chord, warm)
 }
 
-/// A disk as the circle `a = b = r`.
-#[inline]
-fn circle(d: &Disk) -> Ellipse {
-    Ellipse::new_unchecked(d.center, d.r, d.r, Vector::new(1.0, 0.0))
-}
-
 /// [`shape_contact`] with pairs of two ellipses, or an ellipse and a disk, solved by
 /// `method`, warm-started from `warm`; disk–disk and wall pairs use their closed forms.
 #[inline]
@@ -119,8 +113,8 @@ pub fn shape_contact_by(
         let pw = |a: &Ellipse, b: &Ellipse| Some(convert(perram_wertheim(a, b, normal), false));
         match (p, q) {
             (E(a), E(b)) => return pw(a, b),
-            (E(a), D(b)) => return pw(a, &circle(b)),
-            (D(a), E(b)) => return pw(&circle(a), b),
+            (E(a), D(b)) => return pw(a, &b.as_ellipse()),
+            (D(a), E(b)) => return pw(&a.as_ellipse(), b),
             _ => {}
         }
     }

@@ -487,20 +487,14 @@ fn four_crossing_fallback(frame: &Frame, p: &Ellipse, r: &[Real; 4]) -> (Real, R
     (r[i.min(j)], r[i.max(j)])
 }
 
-/// A disk as the circle `a = b = r` (so its contact with an ellipse goes through the
-/// chord method, which for a circle is exact in the same way).
-#[inline]
-fn as_ellipse(d: &Disk) -> Ellipse {
-    Ellipse::new_unchecked(d.center, d.r, d.r, Vector::new(1.0, 0.0))
-}
-
-/// Contact of disk `p` with ellipse `q`: [`ellipse_ellipse`] with the disk as a circle.
+/// Contact of disk `p` with ellipse `q`: [`ellipse_ellipse`] with the disk as a circle
+/// (the chord method is exact for a circle in the same way).
 pub fn disk_ellipse(
     p: &Disk,
     q: &Ellipse,
     warm: Option<&[Vector; 2]>,
 ) -> Proximity<EllipseContact> {
-    ellipse_ellipse(&as_ellipse(p), q, warm)
+    ellipse_ellipse(&p.as_ellipse(), q, warm)
 }
 
 /// Contact of ellipse `p` with disk `q`: [`ellipse_ellipse`] with the disk as a circle.
@@ -509,7 +503,7 @@ pub fn ellipse_disk(
     q: &Disk,
     warm: Option<&[Vector; 2]>,
 ) -> Proximity<EllipseContact> {
-    ellipse_ellipse(p, &as_ellipse(q), warm)
+    ellipse_ellipse(p, &q.as_ellipse(), warm)
 }
 
 #[cfg(test)]

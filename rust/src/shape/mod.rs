@@ -87,6 +87,13 @@ impl Disk {
         check_size("disk.r", r)?;
         Ok(Disk { center, r })
     }
+
+    /// The disk as the ellipse `a = b = r` with its body axis along +x (how the
+    /// ellipse contact methods take a disk paired with an ellipse).
+    #[inline]
+    pub fn as_ellipse(&self) -> Ellipse {
+        Ellipse::new_unchecked(self.center, self.r, self.r, Vector::new(1.0, 0.0))
+    }
 }
 
 /// An infinite straight wall: the line through `point` with unit `normal` pointing
