@@ -248,7 +248,7 @@ impl GrainChunk<'_> {
                     moved |= (position[k] - since[k]).norm_squared() > limit;
                     // A disk's contacts never read its axis: skip the sin/cos. Nor does
                     // a disk-only scene read a disk's `ellipse` entry: skip that stream
-                    // (48 B a grain) there.
+                    // (64 B a grain) there.
                     if shape[k] == ShapeKind::Ellipse {
                         axis[k] = unit(angle[k]);
                         ellipse[k].center = position[k];

@@ -113,8 +113,8 @@ pub struct Grain {
     pub disk: bool,
 }
 
-/// The arrays of a run of grains that [`Grain::pack`] reads, all of one length (whole
-/// arrays of `Particles`, or the chunk of them a drift has just updated).
+/// The arrays of a run of grains that [`Grain::pack`] reads, all of one length (a
+/// chunk of the arrays of `Particles`).
 #[derive(Debug, Clone, Copy)]
 pub struct GrainArrays<'a> {
     /// Centers [m].
