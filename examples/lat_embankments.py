@@ -21,7 +21,8 @@ Variants: ``still`` (the experiment: potential-flow added mass, still tank), ``d
 (the same pile without liquid), ``cm0`` and ``cm1.1`` (isotropic added mass, eq. 10's
 C_m = 0 and 1.1), ``with_base`` (a closed box: the liquid moves with the base),
 ``nodrag`` (the still liquid without viscosity or form drag: buoyancy, push and added
-mass only).
+mass only), ``hindered`` (the still liquid with Di Felice's hindered drag over cells of
+twice the widest grain, the least the scene check accepts).
 
 Writes out/lat/<tag>/ (the sweep), lat_thresholds.csv / .md (each run and the mean and
 scatter per point), fig05_dilation.png, fig16_thresholds.png (deem's thresholds beside
@@ -44,6 +45,7 @@ import polars as pl
 
 import deem
 from deem import builders, measure, theory
+from deem.assembly import Assembly
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import fig08_14_embankments as fig08_14  # noqa: E402
@@ -60,6 +62,7 @@ VARIANTS = {
     "cm1.1": {"added_mass": "isotropic", "added_mass_coefficient": 1.1},
     "with_base": {"motion": "with_base"},
     "nodrag": {"viscosity": 0.0, "form_drag": 0.0},
+    "hindered": {},  # hindered_cell: twice the pile's widest grain, `hindered_cell`
 }
 
 
@@ -91,9 +94,19 @@ def make_scene(
     at ``dt`` [s]."""
     base = pile(size, seed, Path(piles), variant != "dry")
     if variant != "dry":
-        base = base.replace(fluid=builders.lat_liquid(size, **VARIANTS[variant]))
+        options = dict(VARIANTS[variant])
+        if variant == "hindered":
+            options["hindered_cell"] = hindered_cell(base)
+        base = base.replace(fluid=builders.lat_liquid(size, **options))
     excitation = deem.GrowingSine(rate, frequency, (1.0, 0.0))
     return base.replace(excitation=excitation, dt=dt, time=start / rate)
+
+
+def hindered_cell(scene: deem.Scene) -> float:
+    """Twice the widest grain's major axis [m]: cells that small still hold a few grains'
+    centres, and the scene check warns of smaller ones."""
+    grains = Assembly(scene)
+    return 2.0 * 2.0 * float(np.maximum(grains.a, grains.b).max())
 
 
 def thresholds(result: deem.Result) -> dict[str, float | None]:
@@ -125,25 +138,45 @@ def summary(table: pl.DataFrame) -> pl.DataFrame:
 
 
 def plot_thresholds(table: pl.DataFrame, size: str, path: Path) -> None:
-    fig, ax = plt.subplots(figsize=(6, 4))
+    """Each variant's onsets (filled) and whole-surface slides (open) against frequency,
+    every run faint and the mean over seeds with its standard deviation, beside eq. 9."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.8))
     f = np.linspace(0.5, 10.5, 50)
     for c_m, style in ((0.0, "k-"), (1.1, "k--")):
-        ax.plot(f, [eq9(size, x, c_m) for x in f], style, label=f"eq. 9, C_m = {c_m}")
-    for k, variant in enumerate(sorted(set(table["variant"]))):
+        ax.plot(f, [eq9(size, x, c_m) for x in f], style, lw=1, label=f"eq. 9, C_m = {c_m}")
+    variants = sorted(set(table["variant"]))
+    for k, variant in enumerate(variants):
+        shift = 0.25 * (k - 0.5 * (len(variants) - 1))  # [Hz], so the bars do not overlap
         rows = table.filter(pl.col("variant") == variant)
-        for name, marker in (("onset_tenth", "o"), ("onset_half", "s")):
+        for name, marker, filled in (("onset_tenth", "o", True), ("onset_half", "s", False)):
+            runs = rows.drop_nulls(name)
+            face = f"C{k}" if filled else "none"
             ax.scatter(
-                rows["frequency"],
-                rows[name],
+                runs["frequency"] + shift,
+                runs[name],
+                s=10,
                 marker=marker,
+                alpha=0.35,
+                facecolors=face,
+                edgecolors=f"C{k}",
+            )
+            means = runs.group_by("frequency").agg(
+                pl.col(name).mean().alias("mean"), pl.col(name).std().alias("std")
+            )
+            ax.errorbar(
+                means["frequency"] + shift,
+                means["mean"],
+                yerr=means["std"].fill_null(0.0),
+                fmt=marker,
                 color=f"C{k}",
-                facecolors="none" if name == "onset_half" else None,
-                label=f"{variant}: {name}",
+                mfc=face,
+                capsize=3,
+                label=f"{variant}: {'onset' if filled else 'whole surface'}",
             )
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("base acceleration [m/s^2]")
-    ax.set_title(f"{size} glass: surface slip onset (filled), whole surface (open)")
-    ax.legend(fontsize=7)
+    ax.set_title(f"{size} glass: surface slip onset and whole-surface slide")
+    ax.legend(fontsize=7, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.14))
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
