@@ -281,14 +281,16 @@ pub fn ellipse_ellipse(
 }
 
 /// The chord method for a pair that passed the cheap rejections (`d = c_q - c_p`).
-/// NOTE: kept out of line so that the rejections, which most candidate pairs of a
-/// neighbour list end in, inline into the caller. On x86-64 CPUs with AVX its body is
-/// compiled for AVX too and that copy is taken: the three-operand instructions drop
-/// most of the register copies of the SSE2 baseline, while every arithmetic operation
-/// stays the same IEEE operation (AVX adds no fused multiply-add), so both copies give
-/// the same results bit for bit. (A copy for AVX-512VL, whose 32 registers take a
-/// third of the stack traffic off, measured 5 % slower on the step bench.)
-#[inline(never)]
+/// NOTE: the kernel itself is out of line, so that the rejections, which most candidate
+/// pairs of a neighbour list end in, inline into the caller; this choice of its copy
+/// inlines there too (a call level less on every pair that reaches the kernel). On
+/// x86-64 CPUs with AVX its body is compiled for AVX too and that copy is taken: the
+/// three-operand instructions drop most of the register copies of the SSE2 baseline,
+/// while every arithmetic operation stays the same IEEE operation (AVX adds no fused
+/// multiply-add), so both copies give the same results bit for bit. (A copy for
+/// AVX-512VL, whose 32 registers take a third of the stack traffic off, measured 5 %
+/// slower on the step bench.)
+#[inline(always)]
 fn chord_method(
     p: &Ellipse,
     q: &Ellipse,
@@ -300,12 +302,24 @@ fn chord_method(
         // SAFETY: the CPU supports AVX (detected just above).
         return unsafe { chord_method_avx(p, q, d, warm) };
     }
+    chord_method_baseline(p, q, d, warm)
+}
+
+/// [`chord_body`] compiled for the target's baseline (see [`chord_method`]).
+#[inline(never)]
+fn chord_method_baseline(
+    p: &Ellipse,
+    q: &Ellipse,
+    d: Vector,
+    warm: Option<&[Vector; 2]>,
+) -> Proximity<EllipseContact> {
     chord_body(p, q, d, warm)
 }
 
 /// [`chord_body`] compiled for AVX (see [`chord_method`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
+#[inline(never)]
 fn chord_method_avx(
     p: &Ellipse,
     q: &Ellipse,
