@@ -87,7 +87,7 @@ impl Offset {
 /// is whether `n` separates them: `sqrt(sa) + sqrt(sb) < s`, squared twice to avoid the
 /// square roots: `r = s^2 - sa - sb > 0` and `4 sa sb < r^2`.
 #[inline(always)]
-fn separates(s: Real, sa: Real, sb: Real) -> bool {
+pub(super) fn separates(s: Real, sa: Real, sb: Real) -> bool {
     let r = s * s - sa - sb;
     r > 0.0 && 4.0 * sa * sb < r * r
 }

@@ -24,7 +24,7 @@
 //! `A^-1 adj(A^-1) = det(A^-1) I`), so each is evaluated to a few ulps. `R(0) > 0`,
 //! `R -> -inf`, and `F` is strictly concave (Perram & Wertheim), so the root is unique.
 
-use super::ellipse_ellipse::ellipse_ellipse;
+use super::ellipse_ellipse::{ellipse_ellipse, separates};
 use super::{Contact, Proximity};
 use crate::math::{perp, Real, Vector};
 use crate::shape::Ellipse;
@@ -118,8 +118,8 @@ fn solve(qp: &[Real; 3], qq: &[Real; 3], mut rho: Real) -> Real {
 ///   `r_p / (r_p + r_q)` of the way from `c_p` to `c_q`.
 ///
 /// Cheap rejections first: bounding circles, then the support functions along the
-/// center line (`mu >= |r| / (h_p(r^) + h_q(r^))`), which also give the cold guess
-/// `rho = h_p(r^) / h_q(r^)`, exact for disks. `warm`: the pair's normal at the last
+/// center line (`mu >= |r| / (h_p(r^) + h_q(r^))`, tested squared); a pair without
+/// `warm` takes the cold guess `rho = h_p(r^) / h_q(r^)`, exact for disks. `warm`: the pair's normal at the last
 /// step, whose guess `rho = h_p(n) / h_q(n)` is off by about one step's motion (1-3
 /// Newton steps instead of 4-6).
 ///
@@ -135,22 +135,25 @@ pub fn perram_wertheim(p: &Ellipse, q: &Ellipse, warm: Option<Vector>) -> Proxim
     if d2 >= reach * reach {
         return Proximity::Separated;
     }
-    let dist = d2.sqrt();
-    let u = if dist > 0.0 {
-        r * (1.0 / dist)
-    } else {
-        Vector::new(1.0, 0.0)
-    };
-    let (hp, hq) = (p.support(u), q.support(u));
-    if dist >= hp + hq {
+    // The support functions along the center line, squared and unnormalised (`h(r) =
+    // |r| h(r^)`), so that the test takes no square root (a touching pair's warm
+    // guess does not need them).
+    if separates(d2, support2(p, r), support2(q, r)) {
         return Proximity::Separated;
     }
-    pw_contact(
-        p,
-        q,
-        r,
-        warm.map_or(hp / hq, |n| p.support(n) / q.support(n)),
-    )
+    let rho = match warm {
+        Some(n) => p.support(n) / q.support(n),
+        None => {
+            let dist = d2.sqrt();
+            let u = if dist > 0.0 {
+                r * (1.0 / dist)
+            } else {
+                Vector::new(1.0, 0.0)
+            };
+            p.support(u) / q.support(u)
+        }
+    };
+    pw_contact(p, q, r, rho)
 }
 
 /// The PW contact of a pair that passed the cheap rejections (`r = c_q - c_p`), from
