@@ -1,4 +1,5 @@
-//! The energy accounting (`SceneSpec::energy`, docs/design.md section 9) closes.
+//! The energy accounting (`SceneSpec::energy`, docs/design.md section 9) closes, dry
+//! and under a liquid (section 16).
 
 mod common;
 
@@ -7,6 +8,7 @@ use deem::contact::ContactMethod;
 use deem::excitation::Excitation;
 use deem::law::Material;
 use deem::math::Vector;
+use deem::world::fluid::{AddedMass, FluidMotion, FluidSpec};
 use deem::world::walls::WallDrive;
 use deem::{ParticleSpec, SceneSpec, Simulation};
 use std::f64::consts::PI;
@@ -72,16 +74,20 @@ fn balance(sim: &Simulation, from: usize) -> Vec<(f64, f64)> {
             + e.normal_elastic_energy[k]
             + e.tangential_elastic_energy[k]
     };
+    // Under a liquid its work is put in and its drag dissipates (both 0 in a dry scene).
     let total = |k: usize| {
-        stored(k) + r.potential_energy[k] - e.base_work[k] - e.wall_work[k]
+        stored(k) + r.potential_energy[k] - e.base_work[k] - e.wall_work[k] - e.fluid_work[k]
             + e.normal_dashpot_dissipation[k]
             + e.tangential_dashpot_dissipation[k]
             + e.friction_dissipation[k]
+            + e.drag_dissipation[k]
     };
     (from..r.len())
         .map(|k| {
             let input = stored(from) + e.base_work[k] - e.base_work[from] + e.wall_work[k]
                 - e.wall_work[from]
+                + e.fluid_work[k]
+                - e.fluid_work[from]
                 + r.potential_energy[from]
                 - r.potential_energy[k];
             (total(k) - total(from), input)
@@ -257,4 +263,224 @@ fn the_accounting_is_deterministic_and_continues() {
     let (a, b) = (&resumed.records().energy, &on.records().energy);
     assert!(a.base_work.last() == b.base_work.last());
     assert!(a.friction_dissipation[1..] == b.friction_dissipation[4..]);
+}
+
+// --- under a liquid (docs/design.md section 16) ------------------------------------
+
+const G: f64 = 9.81;
+
+/// The LAT liquid over the presets' 1.5 cm slice (850 kg/m^3, 20 mPa s, docs/liquid.md)
+/// with the default drag, moving as `motion`, with `added_mass`.
+fn oil(motion: FluidMotion, added_mass: AddedMass) -> FluidSpec {
+    FluidSpec {
+        density: 850.0,
+        viscosity: 0.02,
+        thickness: 0.015,
+        added_mass,
+        linear_drag: 4.0 * PI / (0.5 - 0.577_215_664_901_532_9 + 8f64.ln()),
+        form_drag: 1.0,
+        rotational_drag: 2.0 * PI,
+        motion,
+        hindered_cell: None,
+    }
+}
+
+/// One free grain of areal density `density`, no walls, in `fluid`, under `gravity`,
+/// the base at `excitation`, with the accounting.
+fn alone(
+    grain: ParticleSpec,
+    density: f64,
+    fluid: FluidSpec,
+    gravity: Vector,
+    dt: f64,
+) -> SceneSpec {
+    let material = Material::from_row([density, 3.0e4, 1.0e4, 1.0, 1.0, 0.5]);
+    let mut spec = SceneSpec::new(vec![grain], vec![], material, dt);
+    spec.fluid = Some(fluid);
+    spec.gravity = gravity;
+    spec.energy = true;
+    spec
+}
+
+/// A disk and a 2:1 ellipse at 28.6 degrees settling in a viscous liquid reach the
+/// terminal velocity of the drag law (rust/tests/fluid.rs), where the drag dissipates
+/// exactly the buoyant weight's power `(m - m_f) g v_t` a second (measured to 1e-12 of
+/// it over the last second of 4), the step at a third of the drag time or at 34 times
+/// it; the still liquid does no work on a grain in an unshaken tank, and the balance
+/// closes from the drop, transient included, to a residual second order in dt.
+#[test]
+fn a_grain_at_its_terminal_velocity_dissipates_its_buoyant_weights_power() {
+    let (r, density) = (0.002, 10.0);
+    for (viscosity, dt) in [(0.05, 0.05), (5.0, 0.05), (0.05, 1e-3)] {
+        let fluid = FluidSpec {
+            density: 1000.0,
+            thickness: 0.004,
+            viscosity,
+            linear_drag: 6.0,
+            ..oil(FluidMotion::Still, AddedMass::Potential)
+        };
+        let sigma = 1000.0 * 0.004;
+        for grain in [
+            ParticleSpec::disk(Vector::zeros(), r),
+            ParticleSpec::ellipse(Vector::zeros(), 2.0 * r, r, 0.5),
+        ] {
+            let area = PI * grain.semi_axes[0] * grain.semi_axes[1];
+            let weight = (density - sigma) * area * G;
+            let spec = alone(grain, density, fluid, Vector::new(0.0, -G), dt);
+            let mut sim = Simulation::new(&spec, Some(1)).unwrap();
+            let steps = (1.0 / dt).round() as u64;
+            sim.run(3 * steps, steps, 0).unwrap();
+            sim.run(steps, steps, 0).unwrap();
+            let v = sim.world.particles.velocity[0];
+            let e = &sim.records().energy;
+            let power = e.drag_dissipation[4] - e.drag_dissipation[3];
+            let expected = weight * -v.y;
+            let miss = (power / expected - 1.0).abs();
+            let shape = grain.shape;
+            eprintln!("terminal: {viscosity} Pa s, dt {dt}, {shape:?}: {miss:e}");
+            assert!(
+                miss < 1e-10,
+                "{viscosity} Pa s, dt {dt}: {power} against {expected}"
+            );
+            assert!(e.fluid_work.iter().all(|&w| w == 0.0));
+            let b = balance(&sim, 0);
+            let (worst, input) = (b.iter().map(|(r, _)| r.abs()).fold(0.0, f64::max), b[4].1);
+            eprintln!("  residual {:e} of the input", worst / input);
+            // Measured 3.7e-4 to 8.7e-4 at 0.05 s, 2.4e-7 and 3.0e-7 at 1e-3 s: the
+            // transient's, second order in dt.
+            let bound = if dt > 0.01 { 1e-3 } else { 5e-7 };
+            assert!(worst < bound * input, "{worst} of {input}");
+        }
+    }
+}
+
+/// Without drag a grain half as dense as the liquid rises from rest keeping its energy
+/// (`K + V` of the records, the added mass's kinetic energy included): the balance
+/// closes to rounding with no drag dissipation and no liquid's work. An ellipse set
+/// spinning as it rises changes its disturbance flow's energy as it turns, with no
+/// force doing work (the Munk moment is left out): that change is booked as the
+/// liquid's, and what is left is velocity Verlet's own shadow term (docs/design.md
+/// section 9), `h^2 / 2 sum_j W_j^2 / (m + m_jj)` (`W` the buoyant weight in the body
+/// frame, `h = dt / 2`), which changes as the ellipse turns: the residual is its change,
+/// to 1e-12 of the energy released.
+#[test]
+fn a_grain_rising_without_drag_keeps_its_energy() {
+    let still = FluidSpec {
+        viscosity: 0.0,
+        linear_drag: 0.0,
+        form_drag: 0.0,
+        rotational_drag: 0.0,
+        ..oil(FluidMotion::Still, AddedMass::Potential)
+    };
+    let density = 0.5 * 850.0 * 0.015;
+    let mut spinning = ParticleSpec::ellipse(Vector::zeros(), 0.006, 0.003, 0.3);
+    spinning.omega = 20.0;
+    for (grain, turns) in [
+        (ParticleSpec::disk(Vector::zeros(), 0.004), false),
+        (spinning, true),
+    ] {
+        let spec = alone(grain, density, still, Vector::new(0.0, -G), 1e-3);
+        let mut sim = Simulation::new(&spec, Some(1)).unwrap();
+        sim.run(500, 50, 0).unwrap();
+        let b = balance(&sim, 0);
+        let r = sim.records();
+        let e = &r.energy;
+        let last = r.len() - 1;
+        let risen = r.potential_energy[0] - r.potential_energy[last];
+        let [a, b_] = grain.semi_axes;
+        let sigma = 850.0 * 0.015;
+        let (m, weight) = (density * PI * a * b_, (density - sigma) * PI * a * b_ * G);
+        let added = [sigma * PI * b_ * b_, sigma * PI * a * a];
+        let shadow = |angle: f64| {
+            let h = 0.5 * spec.dt;
+            let w = [weight * angle.sin(), weight * angle.cos()];
+            0.5 * h * h * (w[0] * w[0] / (m + added[0]) + w[1] * w[1] / (m + added[1]))
+        };
+        let left = b[last].0 - (shadow(sim.world.particles.angle[0]) - shadow(grain.angle));
+        eprintln!(
+            "rising {:?}: residual {:e}, less the shadow term's change {:e}, of the energy \
+             released; liquid's work {:e} of it",
+            grain.shape,
+            b[last].0 / risen,
+            left / risen,
+            e.fluid_work[last] / risen
+        );
+        assert!(risen > 0.0);
+        assert!(left.abs() < 1e-12 * risen, "{left} of {risen}");
+        assert!(e.drag_dissipation.iter().all(|&d| d == 0.0));
+        assert_eq!(e.fluid_work[last] != 0.0, turns, "{}", e.fluid_work[last]);
+    }
+}
+
+/// A grain in a closed box of liquid (moving with the base) without gravity, the base
+/// accelerating at a constant `A` along x: the liquid pushes it with `(m_f + m_jj) A`
+/// along each body axis in the laboratory, so in the base frame it lags at `v_j = -(m -
+/// m_f) A_j t / (m + m_jj)`; its kinetic energy with the added mass's is `sum_j (m +
+/// m_jj) v_j^2 / 2`, the base's pseudo-force on its mass puts in `m (m - m_f) sum_j A_j^2
+/// t^2 / (2 (m + m_jj))` and the liquid takes `m_f / m` of that back (the buoyant mass's
+/// share). For an ellipse at 0.5 rad with the potential-flow added mass (`m_11 = rho pi
+/// b^2`, `m_22 = rho pi a^2`) and a disk with the isotropic `C_m = 0.8`: each to 1e-12.
+#[test]
+fn the_added_mass_energy_of_a_grain_pushed_by_the_liquid_matches_the_closed_form() {
+    let (big, density) = (0.5, 37.5);
+    let sigma = 850.0 * 0.015;
+    let box_ = |added_mass| FluidSpec {
+        viscosity: 0.0,
+        linear_drag: 0.0,
+        form_drag: 0.0,
+        rotational_drag: 0.0,
+        ..oil(FluidMotion::WithBase, added_mass)
+    };
+    let ellipse = ParticleSpec::ellipse(Vector::zeros(), 0.006, 0.003, big);
+    let disk = ParticleSpec::disk(Vector::zeros(), 0.004);
+    for (grain, added_mass) in [
+        (ellipse, AddedMass::Potential),
+        (disk, AddedMass::Isotropic(0.8)),
+    ] {
+        let [a, b] = grain.semi_axes;
+        let (m, m_f) = (density * PI * a * b, sigma * PI * a * b);
+        let added = match added_mass {
+            AddedMass::Potential => [sigma * PI * b * b, sigma * PI * a * a],
+            AddedMass::Isotropic(c) => [c * m_f; 2],
+        };
+        let accel = 2.0;
+        let mut spec = alone(grain, density, box_(added_mass), Vector::zeros(), 1e-3);
+        spec.excitation = Excitation::Record {
+            time: vec![0.0, 10.0],
+            acceleration: vec![Vector::new(accel, 0.0); 2],
+        };
+        let mut sim = Simulation::new(&spec, Some(1)).unwrap();
+        sim.run(400, 400, 0).unwrap();
+        let t = sim.world.time;
+        let (e1, e2) = (
+            Vector::new(big.cos(), big.sin()),
+            Vector::new(-big.sin(), big.cos()),
+        );
+        let axes = if grain.shape == deem::ShapeKind::Ellipse {
+            [e1, e2]
+        } else {
+            [Vector::new(1.0, 0.0), Vector::new(0.0, 1.0)]
+        };
+        let (mut kinetic, mut share) = (0.0, 0.0);
+        for (e, m_jj) in axes.iter().zip(added) {
+            let a_j = accel * e.x;
+            let v_j = -(m - m_f) * a_j * t / (m + m_jj);
+            kinetic += 0.5 * (m + m_jj) * v_j * v_j;
+            share += (m - m_f) * a_j * a_j * t * t / (2.0 * (m + m_jj));
+        }
+        let r = sim.records();
+        let e = &r.energy;
+        let k = r.len() - 1;
+        let close = |x: f64, y: f64| (x / y - 1.0).abs() < 1e-12;
+        eprintln!(
+            "pushed {:?}: kinetic {:e}, base {:e}, liquid {:e}",
+            grain.shape,
+            r.kinetic_translational[k] / kinetic - 1.0,
+            e.base_work[k] / (m * share) - 1.0,
+            e.fluid_work[k] / (-m_f * share) - 1.0
+        );
+        assert!(close(r.kinetic_translational[k], kinetic));
+        assert!(close(e.base_work[k], m * share));
+        assert!(close(e.fluid_work[k], -m_f * share));
+    }
 }

@@ -283,10 +283,33 @@ fn energy_continuation(flat: &Bound<'_, PyDict>, k: usize) -> PyResult<Option<En
     let hertz = rows::<f64>(flat, "history_energy_hertz", "float64", 2, Some(k))?;
     // Optional: given (by `state()`) only for a scene with rolling resistance.
     let rolling = rows::<f64>(flat, "history_energy_rolling", "float64", 2, Some(k))?;
+    // Given (by `state()`) for a scene under a liquid, and only there.
+    let liquid = rows::<f64>(flat, "energy_totals_liquid", "float64", 0, Some(2))?;
+    let immersed = flat.get_item("fluid")?.is_some_and(|f| !f.is_none());
+    let liquid = match (liquid, immersed, totals.is_some()) {
+        (Some(l), true, true) => [l[0], l[1]],
+        (None, false, _) | (None, true, false) => [0.0; 2],
+        (Some(_), _, _) => {
+            return Err(DeemError::InvalidInput(
+                "energy_totals_liquid is given without a fluid and energy_totals: it is the \
+                 energy accounting's under a liquid"
+                    .into(),
+            )
+            .into())
+        }
+        (None, true, true) => {
+            return Err(DeemError::InvalidInput(
+                "the scene has a fluid and the continuation energy_totals but no \
+                 energy_totals_liquid (the liquid's work and drag dissipation so far)"
+                    .into(),
+            )
+            .into())
+        }
+    };
     match (totals, contacts) {
         (None, None) => Ok(None),
         (Some(t), Some(c)) => Ok(Some(EnergyContinuation {
-            totals: EnergyTotals::from_array([t[0], t[1], t[2], t[3], t[4]]),
+            totals: EnergyTotals::from_array([t[0], t[1], t[2], t[3], t[4]]).with_liquid(liquid),
             contacts: c.chunks_exact(3).map(|r| [r[0], r[1], r[2]]).collect(),
             hertz: (hertz.unwrap_or_default().chunks_exact(2))
                 .map(|r| [r[0], r[1]])
@@ -800,6 +823,10 @@ pub fn scene_to_flat<'py>(py: Python<'py>, spec: &SceneSpec) -> PyResult<Bound<'
                 "energy_totals",
                 e.totals.to_array().to_vec().into_pyarray(py),
             )?;
+            if spec.fluid.is_some() {
+                let liquid = e.totals.liquid().to_vec();
+                d.set_item("energy_totals_liquid", liquid.into_pyarray(py))?;
+            }
             let rows: Vec<f64> = e.contacts.iter().flatten().copied().collect();
             let rows = Array2::from_shape_vec((e.contacts.len(), 3), rows).expect("three columns");
             d.set_item("history_energy", rows.into_pyarray(py))?;

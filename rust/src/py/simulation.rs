@@ -103,6 +103,10 @@ impl PySimulation {
         }
         if self.sim.world.energy.is_some() {
             d.update(columns(py, &records.energy.columns(), start)?.as_mapping())?;
+            if self.sim.world.fluid.is_some() {
+                let liquid = records.energy.liquid_columns();
+                d.update(columns(py, &liquid, start)?.as_mapping())?;
+            }
         }
         Ok(d)
     }
@@ -188,6 +192,10 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add(
         "ENERGY_COLUMNS",
         names(py, &EnergyRecords::default().columns())?,
+    )?;
+    m.add(
+        "LIQUID_ENERGY_COLUMNS",
+        names(py, &EnergyRecords::default().liquid_columns())?,
     )?;
     m.add(
         "PARTICLE_COLUMNS",

@@ -94,6 +94,10 @@ pub struct EnergyRecords {
     pub tangential_dashpot_dissipation: Vec<Real>,
     /// Dissipated by friction.
     pub friction_dissipation: Vec<Real>,
+    /// Under a liquid: its work on the grains (base frame).
+    pub fluid_work: Vec<Real>,
+    /// Under a liquid: dissipated by the drag.
+    pub drag_dissipation: Vec<Real>,
 }
 
 impl EnergyRecords {
@@ -107,6 +111,19 @@ impl EnergyRecords {
         self.tangential_dashpot_dissipation
             .push(e.totals.tangential_dashpot);
         self.friction_dissipation.push(e.totals.friction);
+        self.fluid_work.push(e.totals.fluid_work);
+        self.drag_dissipation.push(e.totals.drag_dissipation);
+    }
+
+    /// The liquid's columns, named, in the order of docs/core-interface.md: the one
+    /// list of them (Python's `deem.tables.LIQUID_ENERGY` follows it,
+    /// `_core.LIQUID_ENERGY_COLUMNS` exports it). A run under a liquid that accounts
+    /// for energy records these after [`EnergyRecords::columns`].
+    pub fn liquid_columns(&self) -> [(&'static str, Column<'_>); 2] {
+        [
+            ("fluid_work", Column::Real(&self.fluid_work)),
+            ("drag_dissipation", Column::Real(&self.drag_dissipation)),
+        ]
     }
 
     /// The columns, named, in the order of docs/core-interface.md: the one list of

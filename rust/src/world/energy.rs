@@ -38,6 +38,7 @@
 //! pair order after the pair loop: the totals are the same bits on any number of
 //! threads.
 
+use super::fluid::{self, Liquid};
 use super::pairs::{PairSlot, RollingStep};
 use super::particles::Particles;
 use crate::law::LinearDashpot;
@@ -205,10 +206,17 @@ pub struct EnergyTotals {
     pub tangential_dashpot: Real,
     /// Dissipated by the Coulomb sliders.
     pub friction: Real,
+    /// Under a liquid (`World::fluid`): the liquid's work on the free grains in the base
+    /// frame ([`LiquidBook`]); 0 in a dry scene.
+    pub fluid_work: Real,
+    /// Under a liquid: dissipated by the drag, linear, form and rotational, hindered or
+    /// not ([`LiquidBook`]); 0 in a dry scene.
+    pub drag_dissipation: Real,
 }
 
 impl EnergyTotals {
-    /// The five totals in the order of their fields (the continuation's layout).
+    /// The five totals of every scene in the order of their fields (the continuation's
+    /// layout; a liquid's two are [`EnergyTotals::liquid`]).
     pub fn to_array(self) -> [Real; 5] {
         [
             self.base_work,
@@ -229,7 +237,100 @@ impl EnergyTotals {
             normal_dashpot,
             tangential_dashpot,
             friction,
+            ..EnergyTotals::default()
         }
+    }
+
+    /// The liquid's totals, `[fluid_work, drag_dissipation]` (the continuation's
+    /// `energy_totals_liquid`).
+    pub fn liquid(self) -> [Real; 2] {
+        [self.fluid_work, self.drag_dissipation]
+    }
+
+    /// These totals with the liquid's of [`EnergyTotals::liquid`].
+    pub fn with_liquid(self, [fluid_work, drag_dissipation]: [Real; 2]) -> Self {
+        EnergyTotals {
+            fluid_work,
+            drag_dissipation,
+            ..self
+        }
+    }
+
+    /// Adds `[fluid work, drag dissipation]`.
+    pub fn add_liquid(&mut self, [work, drag]: [Real; 2]) {
+        self.fluid_work += work;
+        self.drag_dissipation += drag;
+    }
+}
+
+/// The liquid's part of the accounting (a scene with a `fluid`; docs/design.md section
+/// 16): each half kick and each drift of the free grains booked as the step made it,
+/// the kick's terms exactly over its flow ([`Liquid::kick_energy`]) and the drift's
+/// change of the disturbance flow's kinetic energy as it is: the liquid's velocity
+/// changes at the grains' half-step velocity (the added mass's reaction to the liquid's
+/// acceleration), and an ellipse turns under it, which changes `(v - u_f) . M_a (v -
+/// u_f) / 2` with no force doing work (the Munk moment that would is left out, section
+/// 16). The world runs the kick that closes a step and the drift that opens the next as
+/// two passes then (the same operations per grain), each booked after it from the
+/// velocities and axes it started from ([`LiquidBook::save`]), grain by grain in index
+/// order: the same sums on any threads and however the steps are grouped.
+#[derive(Debug, Clone, Default)]
+pub struct LiquidBook {
+    /// Each grain's velocity and spin before the pass being booked.
+    before: Vec<(Vector, Real)>,
+    /// Each grain's body axis before it ([`fluid::body_axis`]).
+    axes: Vec<Vector>,
+}
+
+impl LiquidBook {
+    /// Keeps the grains' velocities and body axes before a pass.
+    pub fn save(&mut self, p: &Particles) {
+        self.before.clear();
+        self.before
+            .extend(p.velocity.iter().zip(&p.omega).map(|(&v, &w)| (v, w)));
+        self.axes.clear();
+        self.axes
+            .extend((0..p.len()).map(|k| fluid::body_axis(p, k)));
+    }
+
+    /// The terms of the kick of `h` that closed a step in `liquid` (the liquid at the
+    /// step's end; `previous` at its start), from the velocities saved before it: the
+    /// kick's, and the change of the added mass's kinetic energy as the liquid's
+    /// velocity changed over the step at the grains' half-step velocity.
+    pub fn closing(&self, p: &Particles, liquid: &Liquid, previous: &Liquid, h: Real) -> [Real; 2] {
+        let mut sum = [0.0; 2];
+        for &k in &p.free {
+            let k = k as usize;
+            let (start, axis) = (self.before[k], self.axes[k]);
+            let end = (p.velocity[k], p.omega[k]);
+            let a = (p.acceleration[k], p.angular_acceleration[k]);
+            let [work, drag] = liquid.kick_energy(k, start, end, a, h, axis, true);
+            let jump =
+                liquid.added_energy(k, start.0, axis) - previous.added_energy(k, start.0, axis);
+            sum[0] += work + jump;
+            sum[1] += drag;
+        }
+        sum
+    }
+
+    /// The terms of the kick of `h` that opened a step in `liquid` and of the drift
+    /// after it, from the velocities and axes saved before them: the kick's, and the
+    /// change of the added mass's kinetic energy as the drift turned the grains.
+    pub fn opening(&self, p: &Particles, liquid: &Liquid, h: Real) -> [Real; 2] {
+        let mut sum = [0.0; 2];
+        for &k in &p.free {
+            let k = k as usize;
+            let (start, axis) = (self.before[k], self.axes[k]);
+            let end = (p.velocity[k], p.omega[k]);
+            let a = (p.acceleration[k], p.angular_acceleration[k]);
+            let [work, drag] = liquid.kick_energy(k, start, end, a, h, axis, false);
+            let v = end.0;
+            let turn =
+                liquid.added_energy(k, v, fluid::body_axis(p, k)) - liquid.added_energy(k, v, axis);
+            sum[0] += work + turn;
+            sum[1] += drag;
+        }
+        sum
     }
 }
 
@@ -245,6 +346,8 @@ pub struct Ledger {
     pub totals: EnergyTotals,
     /// Reused storage for [`Ledger::follow`].
     scratch: (Vec<PairEnergy>, Vec<(u32, u32)>),
+    /// The liquid's part, used only in a scene with a `fluid`.
+    pub liquid: LiquidBook,
 }
 
 impl Ledger {

@@ -250,6 +250,8 @@ pub struct Liquid<'a> {
     fluid: &'a Fluid,
     /// `g - ub''(t)`.
     field: Vector,
+    /// The base acceleration `ub''(t)` (the energy accounting's, [`Liquid::kick_energy`]).
+    base: Vector,
     /// The liquid's acceleration and velocity in the base frame.
     acceleration: Vector,
     velocity: Vector,
@@ -309,6 +311,7 @@ impl Fluid {
         Liquid {
             fluid: self,
             field: gravity - base,
+            base,
             acceleration,
             velocity,
         }
@@ -332,6 +335,57 @@ fn relax(r: Real, a: Real, lambda: Real, h: Real) -> Real {
     r * (-z).exp() + a * h * phi1(z)
 }
 
+/// `(z - 1 + exp(-z)) / z^2`, that is `(1 - phi1(z)) / z`, 1/2 at `z = 0`: below 0.5,
+/// where the closed form loses digits, its series `sum_k (-z)^k / (k + 2)!`.
+fn phi2(z: Real) -> Real {
+    if z >= 0.5 {
+        return (z + (-z).exp_m1()) / (z * z);
+    }
+    let (mut term, mut sum) = (0.5, 0.0);
+    for k in 0..24 {
+        sum += term;
+        term *= -z / (k as Real + 3.0);
+    }
+    sum
+}
+
+/// `(1 - 2 phi1(z) + phi1(2 z)) / z^2`, 1/3 at `z = 0`: below 0.5 its series
+/// `sum_k (-1)^k (2^(k+2) - 2) z^k / (k + 3)!`.
+fn chi(z: Real) -> Real {
+    if z >= 0.5 {
+        return (1.0 - 2.0 * phi1(z) + phi1(2.0 * z)) / (z * z);
+    }
+    let (mut p, mut q, mut sum) = (4.0 / 6.0, 2.0 / 6.0, 0.0);
+    for k in 0..24 {
+        sum += p - q;
+        let next = k as Real + 4.0;
+        p *= -2.0 * z / next;
+        q *= -z / next;
+    }
+    sum
+}
+
+/// The integrals over `h` of `r` and of `r^2` along [`relax`]'s exact solution from
+/// `r0`, `r(s) = r0 exp(-lambda s) + a s phi1(lambda s)`: with `z = lambda h`,
+/// `h (r0 phi1(z) + a h phi2(z))` and `h (r0^2 phi1(2 z) + r0 a h phi1(z)^2 + a^2 h^2
+/// chi(z))`.
+fn moments(r0: Real, a: Real, lambda: Real, h: Real) -> (Real, Real) {
+    let z = lambda * h;
+    let p1 = phi1(z);
+    let square = r0 * r0 * phi1(2.0 * z) + r0 * a * h * p1 * p1 + a * a * h * h * chi(z);
+    (h * (r0 * p1 + a * h * phi2(z)), h * square)
+}
+
+/// The body axis the liquid's added mass of grain `k` is taken along: an ellipse's
+/// major axis; a disk's added mass is isotropic, and any axis will do (`+x`).
+pub fn body_axis(p: &Particles, k: usize) -> Vector {
+    if p.shape[k] == ShapeKind::Ellipse {
+        p.axis[k]
+    } else {
+        Vector::new(1.0, 0.0)
+    }
+}
+
 impl Liquid<'_> {
     /// Grain `i`'s buoyant mass `m - m_f` [kg]: its potential energy in the liquid is
     /// that of a grain of this mass.
@@ -344,20 +398,73 @@ impl Liquid<'_> {
     /// (potential flow's kinetic energy of a body moving through a liquid at rest far
     /// away; Lamb, Hydrodynamics section 117) and `I_a w^2 / 2`.
     pub fn kinetic(&self, i: usize, p: &Particles) -> (Real, Real) {
-        let ([m11, m22], ia) = self.fluid.added[i];
+        let (_, ia) = self.fluid.added[i];
         let (v, w) = (p.velocity[i], p.omega[i]);
-        // A disk's added mass is isotropic: any axis will do.
-        let e1 = if p.shape[i] == ShapeKind::Ellipse {
-            p.axis[i]
-        } else {
-            Vector::new(1.0, 0.0)
-        };
-        let rel = v - self.velocity;
-        let (r1, r2) = (rel.dot(&e1), rel.dot(&perp(e1)));
         (
-            0.5 * p.mass[i] * v.norm_squared() + 0.5 * (m11 * r1 * r1 + m22 * r2 * r2),
+            0.5 * p.mass[i] * v.norm_squared() + self.added_energy(i, v, body_axis(p, i)),
             0.5 * (p.inertia[i] + ia) * w * w,
         )
+    }
+
+    /// The disturbance flow's kinetic energy `(v - u_f) . M_a (v - u_f) / 2` of grain `i`
+    /// moving at `v` with its body axis along `axis`.
+    pub fn added_energy(&self, i: usize, v: Vector, axis: Vector) -> Real {
+        let ([m11, m22], _) = self.fluid.added[i];
+        let rel = v - self.velocity;
+        let (r1, r2) = (rel.dot(&axis), rel.dot(&perp(axis)));
+        0.5 * (m11 * r1 * r1 + m22 * r2 * r2)
+    }
+
+    /// The liquid's terms of the energy accounting over a half kick of `h` of grain `i`
+    /// (body axis `axis`) that took its velocities from `start` to `end` under the
+    /// drag-free accelerations `(a, alpha)`, as [`Liquid::kick`] made it (`closing` as
+    /// there): `[fluid work, drag dissipation]` [J per m of thickness] (docs/design.md
+    /// section 16).
+    ///
+    /// Over the kick (frame, liquid and drag frozen) the kinetic energy of the records
+    /// changes by exactly `A . int v - int v . D r - u_f . M_a dr` (`r = v - u_f`, `A` the
+    /// drag-free force, `D` the drag). The step's other terms take `A`'s contact force,
+    /// the buoyant weight and `-m ub''` over `h v(t + dt/2)`, the trapezoid's half (as
+    /// the dry accounting, section 9); the fluid work takes the rest of `A` over it, the
+    /// buoyant mass's share of the base's pseudo-force and the liquid's push
+    /// `m_f ub'' + (m_f + M_a) a_f`, and the frame terms `-u_f . (D int r + M_a dr)` (the
+    /// drag's and the added mass's work from the liquid's velocity); the drag dissipates
+    /// `int r . D r` and the rotational drag `c_rot int w^2`, both on [`relax`]'s exact
+    /// solution ([`moments`]).
+    #[allow(clippy::too_many_arguments)] // reason: a kick's arguments and its ends
+    pub fn kick_energy(
+        &self,
+        i: usize,
+        start: (Vector, Real),
+        end: (Vector, Real),
+        (a, alpha): (Vector, Real),
+        h: Real,
+        axis: Vector,
+        closing: bool,
+    ) -> [Real; 2] {
+        let f = self.fluid;
+        let e2 = perp(axis);
+        let body = |x: Vector| [x.dot(&axis), x.dot(&e2)];
+        let rel = start.0 - self.velocity;
+        let (r, acc) = (body(rel), body(a));
+        let (c, _) = self.drag(i, rel.norm(), r, acc, h, closing);
+        let q = body(end.0 - self.velocity);
+        let (added, carried) = (f.added[i].0, f.carried[i]);
+        // The trapezoid's half-step velocity: the closing kick's start, the opening's end.
+        let mean = if closing { start.0 } else { end.0 };
+        let (u, liquid, v) = (body(self.velocity), body(self.acceleration), body(mean));
+        let displaced = carried[0] - added[0];
+        let mut work = h * displaced * self.base.dot(&mean);
+        let mut drag = 0.0;
+        for j in 0..2 {
+            let (integral, square) = moments(r[j], acc[j], c[j] * f.inverse_mass[i][j], h);
+            work += h * carried[j] * liquid[j] * v[j];
+            work -= u[j] * (c[j] * integral + added[j] * (q[j] - r[j]));
+            drag += c[j] * square;
+        }
+        let rotational = f.rotational[i];
+        let (_, spin) = moments(start.1, alpha, rotational * f.inverse_inertia[i], h);
+        [work, drag + rotational * spin]
     }
 
     /// The accelerations of grain `i` (body axis `axis`) under the contact force and
@@ -396,10 +503,30 @@ impl Liquid<'_> {
     ) -> (Vector, Real) {
         let f = self.fluid;
         let e2 = perp(axis);
-        let (inv, (lin, form)) = (f.inverse_mass[i], f.drag[i]);
         let rel = v - self.velocity;
         let (r1, r2, a1, a2) = (rel.dot(&axis), rel.dot(&e2), a.dot(&axis), a.dot(&e2));
-        let solve = |speed: Real| {
+        let (_, s) = self.drag(i, rel.norm(), [r1, r2], [a1, a2], h, closing);
+        let omega = relax(w, alpha, f.rotational[i] * f.inverse_inertia[i], h);
+        (self.velocity + axis * s.0 + e2 * s.1, omega)
+    }
+
+    /// The drag of a half kick of [`Liquid::kick`] from the body-frame relative velocity
+    /// `r` (of magnitude `speed`) under the drag-free accelerations `a`: the drag
+    /// coefficients `c_j` [kg/s] it freezes (hindrance included) and the relative
+    /// velocity it ends at.
+    #[inline(always)]
+    fn drag(
+        &self,
+        i: usize,
+        speed: Real,
+        [r1, r2]: [Real; 2],
+        [a1, a2]: [Real; 2],
+        h: Real,
+        closing: bool,
+    ) -> ([Real; 2], (Real, Real)) {
+        let f = self.fluid;
+        let (inv, (lin, form)) = (f.inverse_mass[i], f.drag[i]);
+        let coefficients = |speed: Real| {
             let (lin, form) = match &f.hindered {
                 None => (lin, form),
                 Some(hindered) => {
@@ -408,16 +535,21 @@ impl Liquid<'_> {
                     (lin * fl, [form[0] * fq, form[1] * fq])
                 }
             };
-            let l1 = (lin + form[0] * speed) * inv[0];
-            let l2 = (lin + form[1] * speed) * inv[1];
-            (relax(r1, a1, l1, h), relax(r2, a2, l2, h))
+            [lin + form[0] * speed, lin + form[1] * speed]
         };
-        let mut s = solve(rel.norm());
+        let solve = |c: [Real; 2]| {
+            (
+                relax(r1, a1, c[0] * inv[0], h),
+                relax(r2, a2, c[1] * inv[1], h),
+            )
+        };
+        let mut c = coefficients(speed);
+        let mut s = solve(c);
         if closing {
-            s = solve(s.0.hypot(s.1));
+            c = coefficients(s.0.hypot(s.1));
+            s = solve(c);
         }
-        let omega = relax(w, alpha, f.rotational[i] * f.inverse_inertia[i], h);
-        (self.velocity + axis * s.0 + e2 * s.1, omega)
+        (c, s)
     }
 }
 
@@ -432,5 +564,41 @@ mod tests {
         let exact = a / l + (r0 - a / l) * (-l * h).exp();
         assert!((relax(r0, a, l, h) - exact).abs() < 1e-15);
         assert_eq!(relax(r0, a, 0.0, h), r0 + a * h);
+    }
+
+    /// The moments of the relaxation against Simpson's rule on 20,000 intervals of the
+    /// closed form `r(s) = r0 exp(-l s) + a (1 - exp(-l s)) / l`, on both sides of the
+    /// series' switch at `z = 0.5`, and their limits without drag.
+    #[test]
+    fn the_moments_match_quadrature() {
+        let (r0, a, h): (Real, Real, Real) = (0.3, -2.0, 0.01);
+        for l in [1e-4, 3.0, 49.0, 51.0, 400.0] {
+            let r = |s: Real| r0 * (-l * s).exp() - a * (-l * s).exp_m1() / l;
+            let n = 20_000;
+            let (mut first, mut second) = (0.0, 0.0);
+            for k in 0..=n {
+                let s = h * k as Real / n as Real;
+                let w = if k == 0 || k == n {
+                    1.0
+                } else if k % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                first += w * r(s);
+                second += w * r(s) * r(s);
+            }
+            let scale = h / (3.0 * n as Real);
+            let (i1, i2) = moments(r0, a, l, h);
+            assert!(
+                (i1 - first * scale).abs() < 1e-12 * (first * scale).abs(),
+                "{l}"
+            );
+            assert!((i2 - second * scale).abs() < 1e-12 * second * scale, "{l}");
+        }
+        let (i1, i2) = moments(r0, a, 0.0, h);
+        assert!((i1 - h * (r0 + a * h / 2.0)).abs() < 1e-17);
+        let exact = h * (r0 * r0 + r0 * a * h + a * a * h * h / 3.0);
+        assert!((i2 - exact).abs() < 1e-17);
     }
 }

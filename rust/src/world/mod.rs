@@ -739,6 +739,47 @@ impl World {
         }
     }
 
+    /// [`World::pass`], booking the liquid's terms of the energy accounting in a scene
+    /// with both (`energy::LiquidBook`): the kick (`before` the time the step it closes
+    /// started at) and the drift then run as two passes, the same operations per grain,
+    /// each booked after it.
+    fn pass_booked(
+        &mut self,
+        kick: Option<Real>,
+        drift: bool,
+        before: Real,
+    ) -> Result<bool, DeemError> {
+        if self.fluid.is_none() || self.energy.is_none() {
+            return self.pass(kick, drift);
+        }
+        let (now, then) = (self.gravity_at(self.time), self.gravity_at(before));
+        if let Some(dt) = kick {
+            if let Some(ledger) = &mut self.energy {
+                ledger.liquid.save(&self.particles);
+            }
+            self.pass(Some(dt), false)?;
+            if let (Some(ledger), Some(fluid)) = (&mut self.energy, &self.fluid) {
+                let liquid = fluid.at(self.time, now, &self.excitation);
+                let previous = fluid.at(before, then, &self.excitation);
+                let share = (ledger.liquid).closing(&self.particles, &liquid, &previous, 0.5 * dt);
+                ledger.totals.add_liquid(share);
+            }
+        }
+        if !drift {
+            return Ok(false);
+        }
+        if let Some(ledger) = &mut self.energy {
+            ledger.liquid.save(&self.particles);
+        }
+        let moved = self.pass(None, true)?;
+        if let (Some(ledger), Some(fluid)) = (&mut self.energy, &self.fluid) {
+            let liquid = fluid.at(self.time, now, &self.excitation);
+            let share = (ledger.liquid).opening(&self.particles, &liquid, 0.5 * self.dt);
+            ledger.totals.add_liquid(share);
+        }
+        Ok(moved)
+    }
+
     /// Advances the world by one time step `dt` (see `integrate` for the scheme).
     pub fn step(&mut self) -> Result<(), DeemError> {
         self.advance(1)
@@ -756,7 +797,7 @@ impl World {
             if steps == 0 {
                 return Ok(());
             }
-            let mut moved = self.pass(None, true)?;
+            let mut moved = self.pass_booked(None, true, self.time)?;
             for left in (0..steps).rev() {
                 let before = self.time;
                 self.step += 1;
@@ -779,7 +820,7 @@ impl World {
                 }
                 // The kick closing this step, and unless it is the last the drift
                 // opening the next.
-                moved = self.pass(Some(self.dt), left > 0)?;
+                moved = self.pass_booked(Some(self.dt), left > 0, before)?;
             }
             Ok(())
         })

@@ -439,6 +439,9 @@ impl SceneSpec {
                 for (m, &v) in e.totals.to_array().iter().enumerate() {
                     finite(format!("energy_totals[{m}]"), v)?;
                 }
+                for (m, &v) in e.totals.liquid().iter().enumerate() {
+                    finite(format!("energy_totals_liquid[{m}]"), v)?;
+                }
                 for (q, c) in e.contacts.iter().enumerate() {
                     for (m, &v) in c.iter().enumerate() {
                         finite(format!("history_energy[{q}][{m}]"), v)?;
