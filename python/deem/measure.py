@@ -418,12 +418,13 @@ def energy_balance(result: Result) -> pl.DataFrame:
 
     - ``stored``: kinetic (translational and rotational) plus the springs' elastic
       energy, normal and tangential;
-    - ``dissipated``: by the normal and tangential dashpots and friction, since the
-      first record;
+    - ``dissipated``: by the normal and tangential dashpots and friction, and under a
+      liquid by the drag, since the first record;
     - ``input``: the energy put in since the first record: ``stored`` there, the base's
-      and the moving walls' work and the gravitational potential energy released;
+      and the moving walls' work, under a liquid its work (``fluid_work``), and the
+      gravitational potential energy released (the buoyant weight's under a liquid);
     - ``residual``: ``stored + dissipated - input``, what the terms leave unaccounted:
-      velocity Verlet's own error (docs/design.md section 9).
+      velocity Verlet's own error (docs/design.md sections 9 and 16).
 
     Raises:
         ValueError: the run did not account for energy.
@@ -442,12 +443,14 @@ def energy_balance(result: Result) -> pl.DataFrame:
         + pl.col("tangential_dashpot_dissipation")
         + pl.col("friction_dissipation")
     )
+    work = pl.col("base_work") + pl.col("wall_work")
+    if "fluid_work" in steps.columns:
+        dissipated = dissipated + pl.col("drag_dissipation")
+        work = work + pl.col("fluid_work")
     input_ = (
         stored.first()
-        + pl.col("base_work")
-        - pl.col("base_work").first()
-        + pl.col("wall_work")
-        - pl.col("wall_work").first()
+        + work
+        - work.first()
         + pl.col("potential_energy").first()
         - pl.col("potential_energy")
     )

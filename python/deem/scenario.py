@@ -329,12 +329,15 @@ PERIODIC_CONTINUATION_KEY: str = _core.PERIODIC_CONTINUATION_KEY
 #: ``history_energy_rolling`` [k, 2], each history pair's rolling torque [N m] and
 #: stiffness ``kr`` [N m/rad] at the last step, for a scene with rolling resistance and
 #: energy; ``history_force`` [k, 2], each history pair's force on ``j`` at the last step
-#: [N], for a scene whose dashpot is not the default (`Scene.dashpot`).
+#: [N], for a scene whose dashpot is not the default (`Scene.dashpot`);
+#: ``energy_totals_liquid`` [2], the liquid's work and the drag's dissipation so far
+#: [J/m], for a scene under a liquid with energy (required there).
 OPTIONAL_CONTINUATION_KEYS: dict[str, tuple[type, int | None]] = {
     "history_rolling": (np.float64, 0),
     "history_energy_hertz": (np.float64, 2),
     "history_energy_rolling": (np.float64, 2),
     "history_force": (np.float64, 2),
+    "energy_totals_liquid": (np.float64, 0),
 }
 
 

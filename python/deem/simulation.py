@@ -129,7 +129,7 @@ class Result:
         directory = Path(directory)
         scene = Scene.load(directory / "scene.json")
         steps = [
-            tables.steps_columns(m, r, scene.energy)
+            tables.steps_columns(m, r, scene.energy, scene.fluid is not None)
             for m, r in ((False, False), (True, False), (True, True))
         ]
         frames = {}
@@ -260,7 +260,7 @@ class Simulation:
         if micromechanics is not False:
             self._core.micromechanics(None if region is None else (*region.x, *region.y))
         self._steps_columns = tables.steps_columns(
-            micromechanics is not False, region is not None, scene.energy
+            micromechanics is not False, region is not None, scene.energy, scene.fluid is not None
         )
         # The records, particle rows and contact rows earlier calls of `run` returned.
         self._taken = (0, 0, 0)

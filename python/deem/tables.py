@@ -82,6 +82,24 @@ ENERGY = (
 (``Scene(energy=True)``; cumulative from the start of the accounting, docs/design.md
 section 9)."""
 
+LIQUID_ENERGY = (
+    Column(
+        "fluid_work",
+        pl.Float64,
+        "J/m",
+        "work of the liquid on the free grains (base frame): its push, the buoyant share of "
+        "the base's work, the added mass's and the drag's work from the liquid's motion",
+    ),
+    Column(
+        "drag_dissipation",
+        pl.Float64,
+        "J/m",
+        "dissipated by the drag, linear, form and rotational (hindered or not)",
+    ),
+)
+"""Columns ``Result.steps`` adds after `ENERGY` when a scene under a liquid accounts for
+energy (``Scene(fluid=..., energy=True)``; docs/design.md section 16)."""
+
 
 PARTICLES = (
     Column("time", pl.Float64, "s", "simulated time of the snapshot"),
@@ -145,18 +163,23 @@ REGION_STRESS = tuple(
 
 
 def steps_columns(
-    micromechanics: bool = False, region: bool = False, energy: bool = False
+    micromechanics: bool = False,
+    region: bool = False,
+    energy: bool = False,
+    liquid: bool = False,
 ) -> tuple[Column, ...]:
     """The columns of ``Result.steps``: `STEPS`, with the micromechanics if asked for and
     the region's stress after the assembly's if a region was given, in the kernel's
     order (``_core.RECORD_COLUMNS`` then ``_core.MICROMECHANICS_COLUMNS``), then
-    `ENERGY` for a scene that accounts for energy."""
+    `ENERGY` for a scene that accounts for energy, and `LIQUID_ENERGY` after it for one
+    under a liquid (``liquid``)."""
     extra: tuple[Column, ...] = ()
     if micromechanics:
         names = [c.name for c in MICROMECHANICS]
         last = names.index("stress_yy") + 1
         extra = MICROMECHANICS[:last] + (REGION_STRESS if region else ()) + MICROMECHANICS[last:]
-    return STEPS + extra + (ENERGY if energy else ())
+    liquid_energy = LIQUID_ENERGY if energy and liquid else ()
+    return STEPS + extra + (ENERGY + liquid_energy if energy else ())
 
 
 WALLS = (

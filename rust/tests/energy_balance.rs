@@ -484,3 +484,88 @@ fn the_added_mass_energy_of_a_grain_pushed_by_the_liquid_matches_the_closed_form
         assert!(close(e.fluid_work[k], -m_f * share));
     }
 }
+
+/// The dropped and shaken glass pile of `the_residual_is_second_order_in_dt` (2 s at
+/// 6 m/s^2, 5 Hz) under the LAT liquid, disks and 3:2 ellipses, in a still tank and in
+/// a closed box moving with the base: the balance closes with the liquid's work and the
+/// drag's dissipation to the residual of the dry pile, falling with dt as the dry one
+/// (docs/liquid.md, "Energy under a liquid", has the numbers beside the dry ones).
+#[test]
+fn an_immersed_shaken_pile_closes_its_balance_as_the_dry_one() {
+    for (ellipses, motion) in [
+        (false, FluidMotion::Still),
+        (false, FluidMotion::WithBase),
+        (true, FluidMotion::Still),
+        (true, FluidMotion::WithBase),
+    ] {
+        let residuals: Vec<f64> = [1e-4, 5e-5, 2.5e-5]
+            .iter()
+            .map(|&dt| {
+                let mut spec = pile(glass(), ellipses, 6.0, 0.0, dt);
+                spec.fluid = Some(oil(motion, AddedMass::Potential));
+                let (ratio, sim) = residual(&spec, 0.0, (2.0 / dt) as u64, 1);
+                let e = &sim.records().energy;
+                let last = e.base_work.len() - 1;
+                eprintln!(
+                    "  dt {dt:e}: base {:e}, liquid {:e}, drag {:e}, friction {:e}",
+                    e.base_work[last],
+                    e.fluid_work[last],
+                    e.drag_dissipation[last],
+                    e.friction_dissipation[last]
+                );
+                assert!(e.drag_dissipation[last] > 0.0 && e.fluid_work[last] != 0.0);
+                ratio
+            })
+            .collect();
+        eprintln!("immersed pile, ellipses {ellipses}, {motion:?}: residuals {residuals:?}");
+        // Measured: disks 2.9e-3, 7.4e-4, 2.0e-4 (still), 5.2e-3, 1.2e-3, 2.9e-4 (with
+        // the base); ellipses 3.4e-3, 8.8e-4, 4.9e-4 and 6.0e-3, 1.7e-3, 6.3e-4, whose
+        // contact normals leave a part that does not fall with dt (section 9).
+        let fall = if ellipses { 1.5 } else { 3.0 };
+        for w in residuals.windows(2) {
+            assert!(w[0] / w[1] > fall, "{residuals:?}");
+        }
+        assert!(residuals[0] < 1e-2, "{residuals:?}");
+    }
+}
+
+/// Under a liquid (with hindered settling, which the accounting's drag includes) the
+/// accounting changes nothing of the run, gives the same bits on 1 and 2 threads (1,000
+/// grains: the parallel loops) and continues bit for bit from `state()`, however the
+/// steps are grouped into runs.
+#[test]
+fn the_accounting_under_a_liquid_is_deterministic_and_continues() {
+    let material = Material::from_row([20.0, 3.0e4, 1.0e4, 1.0, 1.0, 0.3]);
+    let mut spec = common::lattice(40, 25, 0.0245, 0.012, 0.008, 0.3, true, material, 1e-4, 5);
+    spec.excitation = Excitation::Sine {
+        amplitude: 5.0,
+        frequency: 5.0,
+        direction: Vector::new(1.0, 0.0),
+    };
+    spec.fluid = Some(FluidSpec {
+        hindered_cell: Some(0.05),
+        ..oil(FluidMotion::Still, AddedMass::Potential)
+    });
+    let run = |spec: &SceneSpec, threads: usize, steps: u64, every: u64| {
+        let mut sim = Simulation::new(spec, Some(threads)).unwrap();
+        sim.run(steps, every, 0).unwrap();
+        sim
+    };
+    let off = run(&spec, 1, 400, 50);
+    spec.energy = true;
+    let on = run(&spec, 1, 400, 50);
+    assert!(on.world.particles.position == off.world.particles.position);
+    assert!(on.world.particles.velocity == off.world.particles.velocity);
+    let e = &on.records().energy;
+    assert!(e.drag_dissipation[8] > 0.0 && e.fluid_work[8] != 0.0);
+    let threads = run(&spec, 2, 400, 50);
+    assert!(threads.records() == on.records());
+    let first = run(&spec, 2, 173, 7);
+    let mut resumed = Simulation::new(&first.state(), Some(1)).unwrap();
+    resumed.run(227, 50, 0).unwrap();
+    assert_eq!(resumed.state(), on.state());
+    let (a, b) = (&resumed.records().energy, &on.records().energy);
+    assert!(a.fluid_work.last() == b.fluid_work.last());
+    assert!(a.drag_dissipation.last() == b.drag_dissipation.last());
+    assert!(a.drag_dissipation[1..] == b.drag_dissipation[4..]);
+}
