@@ -32,6 +32,9 @@ DASHPOTS: tuple[str, ...]
 ENERGY_COLUMNS: tuple[str, ...]
 """The names of the energy accounting's record columns, after ``RECORD_COLUMNS``."""
 
+LIQUID_ENERGY_COLUMNS: tuple[str, ...]
+"""The names of the energy accounting's columns under a liquid, after ``ENERGY_COLUMNS``."""
+
 ENERGY_CONTINUATION_KEYS: tuple[str, ...]
 """The keys the energy accounting adds to a continuation (both or neither)."""
 

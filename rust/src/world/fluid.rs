@@ -335,25 +335,30 @@ fn relax(r: Real, a: Real, lambda: Real, h: Real) -> Real {
     r * (-z).exp() + a * h * phi1(z)
 }
 
-/// `(z - 1 + exp(-z)) / z^2`, that is `(1 - phi1(z)) / z`, 1/2 at `z = 0`: below 0.5,
-/// where the closed form loses digits, its series `sum_k (-z)^k / (k + 2)!`.
-fn phi2(z: Real) -> Real {
+/// `(z - 1 + exp(-z)) / z^2`, that is `(1 - phi1(z)) / z` from `p1 = phi1(z)`, 1/2 at
+/// `z = 0`: below 0.5, where the closed form loses digits, its series `sum_k (-z)^k /
+/// (k + 2)!`.
+fn phi2(z: Real, p1: Real) -> Real {
     if z >= 0.5 {
-        return (z + (-z).exp_m1()) / (z * z);
+        return (1.0 - p1) / z;
     }
     let (mut term, mut sum) = (0.5, 0.0);
     for k in 0..24 {
         sum += term;
         term *= -z / (k as Real + 3.0);
+        // The terms alternate and shrink: the rest is below the last one.
+        if term.abs() <= 1e-17 * sum {
+            break;
+        }
     }
     sum
 }
 
-/// `(1 - 2 phi1(z) + phi1(2 z)) / z^2`, 1/3 at `z = 0`: below 0.5 its series
-/// `sum_k (-1)^k (2^(k+2) - 2) z^k / (k + 3)!`.
-fn chi(z: Real) -> Real {
+/// `(1 - 2 phi1(z) + phi1(2 z)) / z^2` from `p1 = phi1(z)` and `p2 = phi1(2 z)`, 1/3 at
+/// `z = 0`: below 0.5 its series `sum_k (-1)^k (2^(k+2) - 2) z^k / (k + 3)!`.
+fn chi(z: Real, p1: Real, p2: Real) -> Real {
     if z >= 0.5 {
-        return (1.0 - 2.0 * phi1(z) + phi1(2.0 * z)) / (z * z);
+        return (1.0 - 2.0 * p1 + p2) / (z * z);
     }
     let (mut p, mut q, mut sum) = (4.0 / 6.0, 2.0 / 6.0, 0.0);
     for k in 0..24 {
@@ -361,6 +366,9 @@ fn chi(z: Real) -> Real {
         let next = k as Real + 4.0;
         p *= -2.0 * z / next;
         q *= -z / next;
+        if p.abs() <= 1e-17 * sum {
+            break;
+        }
     }
     sum
 }
@@ -371,9 +379,11 @@ fn chi(z: Real) -> Real {
 /// chi(z))`.
 fn moments(r0: Real, a: Real, lambda: Real, h: Real) -> (Real, Real) {
     let z = lambda * h;
+    // phi1(2 z) = phi1(z) (1 + exp(-z)) / 2, and exp(-z) = 1 - z phi1(z): one exponential.
     let p1 = phi1(z);
-    let square = r0 * r0 * phi1(2.0 * z) + r0 * a * h * p1 * p1 + a * a * h * h * chi(z);
-    (h * (r0 * p1 + a * h * phi2(z)), h * square)
+    let p2 = 0.5 * p1 * (2.0 - z * p1);
+    let square = r0 * r0 * p2 + r0 * a * h * p1 * p1 + a * a * h * h * chi(z, p1, p2);
+    (h * (r0 * p1 + a * h * phi2(z, p1)), h * square)
 }
 
 /// The body axis the liquid's added mass of grain `k` is taken along: an ellipse's
@@ -447,7 +457,7 @@ impl Liquid<'_> {
         let body = |x: Vector| [x.dot(&axis), x.dot(&e2)];
         let rel = start.0 - self.velocity;
         let (r, acc) = (body(rel), body(a));
-        let (c, _) = self.drag(i, rel.norm(), r, acc, h, closing);
+        let c = self.drag(i, rel.norm(), r, acc, h, closing);
         let q = body(end.0 - self.velocity);
         let (added, carried) = (f.added[i].0, f.carried[i]);
         // The trapezoid's half-step velocity: the closing kick's start, the opening's end.
@@ -505,15 +515,21 @@ impl Liquid<'_> {
         let e2 = perp(axis);
         let rel = v - self.velocity;
         let (r1, r2, a1, a2) = (rel.dot(&axis), rel.dot(&e2), a.dot(&axis), a.dot(&e2));
-        let (_, s) = self.drag(i, rel.norm(), [r1, r2], [a1, a2], h, closing);
+        let (c, inv) = (
+            self.drag(i, rel.norm(), [r1, r2], [a1, a2], h, closing),
+            f.inverse_mass[i],
+        );
+        let s = (
+            relax(r1, a1, c[0] * inv[0], h),
+            relax(r2, a2, c[1] * inv[1], h),
+        );
         let omega = relax(w, alpha, f.rotational[i] * f.inverse_inertia[i], h);
         (self.velocity + axis * s.0 + e2 * s.1, omega)
     }
 
-    /// The drag of a half kick of [`Liquid::kick`] from the body-frame relative velocity
-    /// `r` (of magnitude `speed`) under the drag-free accelerations `a`: the drag
-    /// coefficients `c_j` [kg/s] it freezes (hindrance included) and the relative
-    /// velocity it ends at.
+    /// The drag coefficients `c_j` [kg/s] (hindrance included) a half kick of
+    /// [`Liquid::kick`] freezes from the body-frame relative velocity `r` (of magnitude
+    /// `speed`) under the drag-free accelerations `a`.
     #[inline(always)]
     fn drag(
         &self,
@@ -523,7 +539,7 @@ impl Liquid<'_> {
         [a1, a2]: [Real; 2],
         h: Real,
         closing: bool,
-    ) -> ([Real; 2], (Real, Real)) {
+    ) -> [Real; 2] {
         let f = self.fluid;
         let (inv, (lin, form)) = (f.inverse_mass[i], f.drag[i]);
         let coefficients = |speed: Real| {
@@ -537,19 +553,15 @@ impl Liquid<'_> {
             };
             [lin + form[0] * speed, lin + form[1] * speed]
         };
-        let solve = |c: [Real; 2]| {
-            (
-                relax(r1, a1, c[0] * inv[0], h),
-                relax(r2, a2, c[1] * inv[1], h),
-            )
-        };
-        let mut c = coefficients(speed);
-        let mut s = solve(c);
-        if closing {
-            c = coefficients(s.0.hypot(s.1));
-            s = solve(c);
+        let c = coefficients(speed);
+        if !closing {
+            return c;
         }
-        (c, s)
+        let s = (
+            relax(r1, a1, c[0] * inv[0], h),
+            relax(r2, a2, c[1] * inv[1], h),
+        );
+        coefficients(s.0.hypot(s.1))
     }
 }
 
