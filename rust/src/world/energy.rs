@@ -298,36 +298,38 @@ impl LiquidBook {
     /// kick's, and the change of the added mass's kinetic energy as the liquid's
     /// velocity changed over the step at the grains' half-step velocity.
     pub fn closing(&self, p: &Particles, liquid: &Liquid, previous: &Liquid, h: Real) -> [Real; 2] {
-        let mut sum = [0.0; 2];
-        for &k in &p.free {
-            let k = k as usize;
-            let (start, axis) = (self.before[k], self.axes[k]);
-            let end = (p.velocity[k], p.omega[k]);
-            let a = (p.acceleration[k], p.angular_acceleration[k]);
-            let [work, drag] = liquid.kick_energy(k, start, end, a, h, axis, true);
-            let jump =
-                liquid.added_energy(k, start.0, axis) - previous.added_energy(k, start.0, axis);
-            sum[0] += work + jump;
-            sum[1] += drag;
-        }
-        sum
+        self.kicks(p, liquid, h, true, |k, start, _, axis| {
+            liquid.added_energy(k, start, axis) - previous.added_energy(k, start, axis)
+        })
     }
 
     /// The terms of the kick of `h` that opened a step in `liquid` and of the drift
     /// after it, from the velocities and axes saved before them: the kick's, and the
     /// change of the added mass's kinetic energy as the drift turned the grains.
     pub fn opening(&self, p: &Particles, liquid: &Liquid, h: Real) -> [Real; 2] {
+        self.kicks(p, liquid, h, false, |k, _, end, axis| {
+            liquid.added_energy(k, end, fluid::body_axis(p, k)) - liquid.added_energy(k, end, axis)
+        })
+    }
+
+    /// The free grains' kicks ([`Liquid::kick_energy`]) summed in index order, each with
+    /// `change(k, start, end, axis)` of its velocities and saved axis added to the work.
+    fn kicks(
+        &self,
+        p: &Particles,
+        liquid: &Liquid,
+        h: Real,
+        closing: bool,
+        change: impl Fn(usize, Vector, Vector, Vector) -> Real,
+    ) -> [Real; 2] {
         let mut sum = [0.0; 2];
         for &k in &p.free {
             let k = k as usize;
             let (start, axis) = (self.before[k], self.axes[k]);
             let end = (p.velocity[k], p.omega[k]);
             let a = (p.acceleration[k], p.angular_acceleration[k]);
-            let [work, drag] = liquid.kick_energy(k, start, end, a, h, axis, false);
-            let v = end.0;
-            let turn =
-                liquid.added_energy(k, v, fluid::body_axis(p, k)) - liquid.added_energy(k, v, axis);
-            sum[0] += work + turn;
+            let [work, drag] = liquid.kick_energy(k, start, end, a, h, axis, closing);
+            sum[0] += work + change(k, start.0, end.0, axis);
             sum[1] += drag;
         }
         sum
