@@ -283,6 +283,14 @@ pub struct LiquidBook {
 }
 
 impl LiquidBook {
+    /// Storage for `n` grains, so that no step allocates (`n` = 0 in a dry scene).
+    pub fn with_capacity(n: usize) -> Self {
+        LiquidBook {
+            before: Vec::with_capacity(n),
+            axes: Vec::with_capacity(n),
+        }
+    }
+
     /// Keeps the grains' velocities and body axes before a pass.
     pub fn save(&mut self, p: &Particles) {
         self.before.clear();
@@ -353,10 +361,12 @@ pub struct Ledger {
 }
 
 impl Ledger {
-    /// A ledger starting from `totals`.
-    pub fn new(totals: EnergyTotals) -> Self {
+    /// A ledger starting from `totals`, with the liquid's storage for `liquid_grains`
+    /// grains (0 in a dry scene).
+    pub fn new(totals: EnergyTotals, liquid_grains: usize) -> Self {
         Ledger {
             totals,
+            liquid: LiquidBook::with_capacity(liquid_grains),
             ..Ledger::default()
         }
     }

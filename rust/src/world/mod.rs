@@ -191,7 +191,11 @@ impl World {
             exec: Arc::new(Executor::new(threads)?.with_crossover(crossover)),
             energy: spec.energy.then(|| {
                 let totals = spec.continuation.as_ref().and_then(|r| r.energy.as_ref());
-                Ledger::new(totals.map_or(EnergyTotals::default(), |e| e.totals))
+                let liquid_grains = if fluid.is_some() { n } else { 0 };
+                Ledger::new(
+                    totals.map_or(EnergyTotals::default(), |e| e.totals),
+                    liquid_grains,
+                )
             }),
             drives: None,
             seam: periodic::Seam::of(spec),

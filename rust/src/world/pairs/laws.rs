@@ -33,7 +33,7 @@ pub trait PairLaws: Copy + Sync {
     fn normal_energy(&self, law: &LinearDashpot, overlap: Real) -> Option<Real> {
         // Hertz's `8/15 E* sqrt(R*) delta^(5/2)`, with the secant `kn = 4/3 E* sqrt(R*
         // delta)`: `2/5 kn delta^2`.
-        Self::HERTZ.then(|| 0.4 * law.kn * overlap * overlap)
+        Self::HERTZ.then_some(0.4 * law.kn * overlap * overlap)
     }
 
     /// The relative velocities at the contact point, along the normal and the tangent,
