@@ -98,6 +98,16 @@ fn grain_top(kind: ShapeKind, [a, b]: [Real; 2], c: Vector, axis: Vector, x: Rea
     }
 }
 
+/// The body x-axis of a grain at `angle` as the gauge reads it: `unit(angle)` for an
+/// ellipse (what the step keeps, `Particles::axis`); a disk's is never read.
+#[inline]
+fn body_axis(kind: ShapeKind, angle: Real) -> Vector {
+    match kind {
+        ShapeKind::Disk => Vector::new(1.0, 0.0),
+        ShapeKind::Ellipse => unit(angle),
+    }
+}
+
 /// Half-width of a grain's extent in x: the support function along x.
 #[inline]
 fn half_width(kind: ShapeKind, [a, b]: [Real; 2], axis: Vector) -> Real {
@@ -120,14 +130,14 @@ impl AreaGauge {
     /// The gauge of an assembly, with its reference state (`reference_position`,
     /// `reference_angle`) measured as the static area.
     pub fn new(p: &Particles) -> Self {
-        let axes: Vec<Vector> = p.reference_angle.iter().map(|&a| unit(a)).collect();
         let mut floor = Real::INFINITY;
         let mut origin = Real::INFINITY;
         let mut width = Real::INFINITY;
         for k in 0..p.len() {
             let c = p.reference_position[k];
-            floor = floor.min(c.y - half_height(p.shape[k], p.semi_axes[k], axes[k]));
-            origin = origin.min(c.x - half_width(p.shape[k], p.semi_axes[k], axes[k]));
+            let axis = body_axis(p.shape[k], p.reference_angle[k]);
+            floor = floor.min(c.y - half_height(p.shape[k], p.semi_axes[k], axis));
+            origin = origin.min(c.x - half_width(p.shape[k], p.semi_axes[k], axis));
             width = width.min(0.5 * p.semi_axes[k][0].min(p.semi_axes[k][1]));
         }
         let mut gauge = AreaGauge {
@@ -137,7 +147,7 @@ impl AreaGauge {
             reference: 0.0,
             top: Vec::new(),
         };
-        gauge.reference = gauge.area(p, &p.reference_position, &axes);
+        gauge.reference = gauge.area(p, &p.reference_position, &p.reference_angle);
         gauge
     }
 
@@ -146,8 +156,8 @@ impl AreaGauge {
         self.reference
     }
 
-    /// The area of the grains of `p` at `position` with body axes `axis` [m^2].
-    pub fn area(&mut self, p: &Particles, position: &[Vector], axis: &[Vector]) -> Real {
+    /// The area of the grains of `p` at `position` with orientations `angle` [m^2].
+    pub fn area(&mut self, p: &Particles, position: &[Vector], angle: &[Real]) -> Real {
         if p.is_empty() {
             return 0.0;
         }
@@ -158,13 +168,14 @@ impl AreaGauge {
         let column = |x: Real| ((x - self.origin) / self.width).floor();
         self.top.clear();
         for k in 0..p.len() {
-            let h = half_width(p.shape[k], p.semi_axes[k], axis[k]);
+            let axis = body_axis(p.shape[k], angle[k]);
+            let h = half_width(p.shape[k], p.semi_axes[k], axis);
             let first = column(position[k].x - h);
             let count = (column(position[k].x + h) - first) as usize + 1;
             for i in 0..count {
                 let col = first + i as Real;
                 let x = self.origin + (col + 0.5) * self.width;
-                if let Some(y) = grain_top(p.shape[k], p.semi_axes[k], position[k], axis[k], x) {
+                if let Some(y) = grain_top(p.shape[k], p.semi_axes[k], position[k], axis, x) {
                     self.top.push((col, y));
                 }
             }
@@ -215,7 +226,7 @@ pub fn observe(world: &World, gauge: &mut AreaGauge) -> Observables {
         sliding += (s.touching && s.sliding) as u64;
         four += (s.touching && h.four_crossings) as u64;
     }
-    let area = gauge.area(p, &p.position, &p.axis);
+    let area = gauge.area(p, &p.position, &p.angle);
     let (elastic, deepest) = world.contact_survey();
     let (max_overlap_ratio, deepest) = match deepest {
         Some((ratio, i, j)) => (ratio, [i as i64, j as i64]),

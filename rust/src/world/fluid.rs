@@ -347,11 +347,7 @@ impl Liquid<'_> {
         let ([m11, m22], ia) = self.fluid.added[i];
         let (v, w) = (p.velocity[i], p.omega[i]);
         // A disk's added mass is isotropic: any axis will do.
-        let e1 = if p.shape[i] == ShapeKind::Ellipse {
-            p.axis[i]
-        } else {
-            Vector::new(1.0, 0.0)
-        };
+        let e1 = p.axis(i);
         let rel = v - self.velocity;
         let (r1, r2) = (rel.dot(&e1), rel.dot(&perp(e1)));
         (
