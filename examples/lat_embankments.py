@@ -66,15 +66,21 @@ VARIANTS = {
 }
 
 
-def pile(size: str, seed: int, piles: Path, wet: bool) -> deem.Scene:
-    """The seed's pile, dry or settled under the LAT liquid, built once."""
-    path = piles / f"{size}_seed{seed}_{'wet' if wet else 'dry'}.toml"
+def pile(
+    size: str, seed: int, piles: Path, wet: bool, settle_dt: float | None = None
+) -> deem.Scene:
+    """The seed's pile, dry or settled under the LAT liquid, built once. The liquid's
+    settling is stepped at the dry pile's deposition step, or at ``settle_dt`` [s] if
+    given (the fine pile's deposition step, 2e-7 s, makes it hours long)."""
+    name = "dry" if not wet else "wet" if settle_dt is None else f"wet_dt{settle_dt:g}"
+    path = piles / f"{size}_seed{seed}_{name}.toml"
     if not path.exists():
         path.parent.mkdir(parents=True, exist_ok=True)
         dry = pile(size, seed, piles, False) if wet else builders.lat_embankment(size, seed=seed)
         scene = dry
         if wet:
-            scene = builders.settle(dry.replace(fluid=builders.lat_liquid(size))).rezero()
+            liquid = dry.replace(fluid=builders.lat_liquid(size), dt=settle_dt or dry.dt)
+            scene = builders.settle(liquid).rezero()
         scene.save(path)
     return deem.Scene.load(path)
 
@@ -88,11 +94,12 @@ def make_scene(
     start: float,
     piles: str,
     dt: float = DT,
+    settle_dt: float | None = None,
 ) -> deem.Scene:
     """A sweep point: the seed's pile in ``variant`` under the growing sine, its clock
     started where the amplitude is ``start`` [m/s^2] (the pile at rest there), stepped
-    at ``dt`` [s]."""
-    base = pile(size, seed, Path(piles), variant != "dry")
+    at ``dt`` [s] (``settle_dt``: `pile`'s)."""
+    base = pile(size, seed, Path(piles), variant != "dry", settle_dt)
     if variant != "dry":
         options = dict(VARIANTS[variant])
         if variant == "hindered":
@@ -214,12 +221,15 @@ def main(argv: list[str] | None = None) -> pl.DataFrame:
     parser.add_argument("--start", type=float, default=0.0, help="first amplitude [m/s^2]")
     parser.add_argument("--piles", type=Path, default=None, help="default: OUT/piles")
     parser.add_argument("--dt", type=float, default=DT, help="time step [s]")
+    parser.add_argument(
+        "--settle-dt", type=float, default=None, help="step of the liquid's settling [s]"
+    )
     parser.add_argument("--workers", type=int, default=None)
     args = parser.parse_args(argv)
     piles = args.piles or args.out / "piles"
     started = clock.perf_counter()
     for seed in args.seeds:  # built here once, not by every worker
-        pile(args.size, seed, piles, True)
+        pile(args.size, seed, piles, True, args.settle_dt)
     built = clock.perf_counter() - started
     grid = {
         "size": [args.size],
@@ -230,6 +240,7 @@ def main(argv: list[str] | None = None) -> pl.DataFrame:
         "start": [args.start],
         "piles": [str(piles)],
         "dt": [args.dt],
+        "settle_dt": [args.settle_dt],
     }
     tag = f"{args.size}_{args.rate:g}_{args.start:g}-{args.top:g}_{'-'.join(args.variants)}"
     if args.dt != DT:
