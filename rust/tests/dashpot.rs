@@ -12,7 +12,6 @@
 
 mod common;
 
-use deem::excitation::Excitation;
 use deem::law::Material;
 use deem::math::Vector;
 use deem::world::pairs::Dashpot;
@@ -236,16 +235,9 @@ fn implicit_dashpot_restitution_converges_to_the_exact_one() {
     }
 }
 
-/// A shaken pile of ellipses and disks with the implicit dashpot (contacts open, close
-/// and slide), as rust/tests/restart.rs shakes it.
+/// `common::shaken_pile` with the implicit dashpot.
 fn pile() -> SceneSpec {
-    let material = Material::from_row([2.0e2, 3.0e4, 1.0e4, 1.0, 1.0, 0.2]);
-    let mut spec = common::lattice(6, 5, 0.0245, 0.012, 0.008, 0.3, true, material, 1e-4, 7);
-    spec.excitation = Excitation::GrowingSine {
-        rate: 40.0,
-        frequency: 5.0,
-        direction: Vector::new(1.0, 0.0),
-    };
+    let mut spec = common::shaken_pile();
     spec.dashpot = Dashpot::Implicit;
     spec
 }

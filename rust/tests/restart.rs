@@ -109,15 +109,9 @@ fn check(spec: &SceneSpec, steps: u64, every: u64, stops: &[(u64, usize, usize)]
 
 #[test]
 fn a_shaken_pile_of_ellipses_and_disks_resumes_bit_for_bit() {
-    // Low friction and strong shaking: contacts open, close and slide; the grains move
-    // far enough for the broadphase to rebuild at other steps after a restart.
-    let material = Material::from_row([2.0e2, 3.0e4, 1.0e4, 1.0, 1.0, 0.2]);
-    let mut spec = common::lattice(6, 5, 0.0245, 0.012, 0.008, 0.3, true, material, 1e-4, 7);
-    spec.excitation = Excitation::GrowingSine {
-        rate: 40.0,
-        frequency: 5.0,
-        direction: Vector::new(1.0, 0.0),
-    };
+    // Contacts open, close and slide; the broadphase rebuilds at other steps after a
+    // restart.
+    let spec = common::shaken_pile();
     let stops = [(100, 1, 1), (733, 1, 1), (1500, 1, 1), (2301, 1, 1)];
     let once = check(&spec, 3000, 100, &stops);
     let records = once.records();

@@ -2,6 +2,7 @@
 
 #![allow(dead_code)] // NOTE: each test binary uses a different part of this module.
 
+use deem::excitation::Excitation;
 use deem::law::Material;
 use deem::math::Vector;
 use deem::{ParticleSpec, SceneSpec, WallSpec};
@@ -80,4 +81,18 @@ pub fn lattice(
         material,
         dt,
     )
+}
+
+/// 6 x 5 ellipses and disks of low friction, shaken hard by a growing sine: contacts
+/// open, close and slide, and the grains move far enough for the broadphase to rebuild
+/// (rust/tests/restart.rs, rust/tests/dashpot.rs).
+pub fn shaken_pile() -> SceneSpec {
+    let material = Material::from_row([2.0e2, 3.0e4, 1.0e4, 1.0, 1.0, 0.2]);
+    let mut spec = lattice(6, 5, 0.0245, 0.012, 0.008, 0.3, true, material, 1e-4, 7);
+    spec.excitation = Excitation::GrowingSine {
+        rate: 40.0,
+        frequency: 5.0,
+        direction: Vector::new(1.0, 0.0),
+    };
+    spec
 }
