@@ -44,7 +44,7 @@ import numpy as np
 import polars as pl
 
 import deem
-from deem import builders, measure, theory
+from deem import builders, checks, measure, theory
 from deem.assembly import Assembly
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -110,10 +110,9 @@ def make_scene(
 
 
 def hindered_cell(scene: deem.Scene) -> float:
-    """Twice the widest grain's major axis [m]: cells that small still hold a few grains'
-    centres, and the scene check warns of smaller ones."""
-    grains = Assembly(scene)
-    return 2.0 * 2.0 * float(np.maximum(grains.a, grains.b).max())
+    """The smallest cell [m] the scene check accepts: twice the widest grain, so that
+    a cell still holds a few grains' centres."""
+    return checks.least_hindered_cell(Assembly(scene))
 
 
 def thresholds(result: deem.Result) -> dict[str, float | None]:

@@ -304,8 +304,9 @@ def _fluid(assembly: Assembly) -> list[Finding]:
                     "is not resolved (a smaller step resolves it)",
                 )
             )
-    widest = 2.0 * float(np.maximum(assembly.a, assembly.b).max(initial=0.0))
-    if fluid.hindered_cell is not None and fluid.hindered_cell < 2.0 * widest:
+    least = least_hindered_cell(assembly)
+    widest = 0.5 * least
+    if fluid.hindered_cell is not None and fluid.hindered_cell < least:
         findings.append(
             Finding(
                 "warning",
@@ -317,6 +318,12 @@ def _fluid(assembly: Assembly) -> list[Finding]:
             )
         )
     return findings
+
+
+def least_hindered_cell(assembly: Assembly) -> float:
+    """The smallest `Fluid.hindered_cell` [m] the scene check accepts for these grains:
+    twice the widest grain (its major axis), so that a cell holds a few grains."""
+    return 2.0 * 2.0 * float(np.maximum(assembly.a, assembly.b).max(initial=0.0))
 
 
 def _expected_static_overlap(assembly: Assembly) -> float:
