@@ -2,15 +2,18 @@
 per particle-step and a hash of the final state (equal hashes: the same bits).
 
     python benchmarks/ellipse_pairs.py --out out/ellipse_pairs --steps 4000 [--dt 5e-5]
-        [--method chord] [--dashpot predicted]
+        [--method chord] [--dashpot predicted] [--threads 1]
 
 The first run builds model A (`deem.builders.model_a`, cached as ``model_a.json``, or
 copied from ``out/whole_run``), shakes it for 1 s under benchmarks/whole_run.py's
 growing sine (1.97 m/s^3, 5 Hz) and saves that state (``model_a_shaken.json``); every
 run then steps that state ``--steps`` steps, recording every 0.01 s. Run it with each
-build's Python in turns (docs/performance.md, "Ellipse pairs"), or under callgrind:
+build's Python in turns (docs/performance.md, "Ellipse pairs"), or under callgrind
+(in the extension `World::advance` is inlined into the closure of `Simulation::run`,
+which then holds the whole step loop):
 
-    valgrind --tool=callgrind --toggle-collect='*World::advance*' \\
+    valgrind --tool=callgrind \\
+        --toggle-collect='deem::simulation::Simulation::run::{{closure}}' \\
         python benchmarks/ellipse_pairs.py --steps 300
 """
 
@@ -54,11 +57,12 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--dt", type=float, default=5e-5, help="[s]")
     parser.add_argument("--method", default="chord", help="contact_method")
     parser.add_argument("--dashpot", default="predicted")
+    parser.add_argument("--threads", type=int, default=1, help="(the hash is the same on any)")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     scene = deem.Scene.load(shaken(args.out, args.dt))
     scene = scene.replace(contact_method=args.method, dashpot=args.dashpot)
-    sim = deem.Simulation(scene, threads=1)
+    sim = deem.Simulation(scene, threads=args.threads)
     cpu = time.process_time()
     sim.run(args.steps * scene.dt, record_every=0.01, progress=False)
     cpu = time.process_time() - cpu

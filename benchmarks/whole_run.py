@@ -2,11 +2,13 @@
 time, at dt = 1e-4 s and at the step their preset needs, on 1 and 2 threads.
 
     python benchmarks/whole_run.py --out out/whole_run [--duration 2] [--threads 1 2]
+        [--dt 1e-4 5e-5] [--dashpots predicted implicit]
 
 The models are built once (`deem.builders.model_a` / `model_b`, 20-40 s each) and
 cached as ``model_a.json`` / ``model_b.json`` under ``--out``. Each run starts from the
 built state under the growing sine ``--rate`` t sin(2 pi ``--frequency`` t) m/s^2,
-horizontal, records every 0.01 s, and is timed around `deem.Simulation.run` alone.
+horizontal, records every 0.01 s, and is timed around `deem.Simulation.run` alone, with
+each of ``--dashpots`` (`deem.Scene(dashpot=...)`, default the scene's own).
 ns per particle-step counts all 500 grains (the bonded base too), in wall time and in
 the process's CPU time over all threads (on a shared machine the CPU figure is what an
 idle core would take); the 20 s wall time is extrapolated from the wall figure (issue
@@ -75,6 +77,9 @@ def main(argv: list[str] | None = None) -> None:
         default=None,
         help="steps [s] (default 1e-4 and the preset's)",
     )
+    parser.add_argument(
+        "--dashpots", nargs="+", default=None, help="dashpot treatments (default the scene's)"
+    )
     parser.add_argument("--frequency", type=float, default=5.0, help="[Hz]")
     parser.add_argument("--rate", type=float, default=1.97, help="[m/s^3]")
     args = parser.parse_args(argv)
@@ -85,13 +90,15 @@ def main(argv: list[str] | None = None) -> None:
         built = model(name, args.out)
         shaken = built.replace(excitation=deem.GrowingSine(args.rate, args.frequency, (1.0, 0.0)))
         critical = checks.critical_time_step(shaken)
-        for dt in sorted(set(args.dt or (FIXED_DT, built.dt)), reverse=True):
-            scene = shaken.replace(dt=dt)
+        steps = sorted(set(args.dt or (FIXED_DT, built.dt)), reverse=True)
+        for dashpot, dt in ((d, dt) for d in args.dashpots or [built.dashpot] for dt in steps):
+            scene = shaken.replace(dt=dt, dashpot=dashpot)
             errors = [f for f in scene.check() if f.severity == "error"]
             for threads in args.threads:
                 row = {
                     "model": name,
                     "particles": len(scene.particles),
+                    "dashpot": dashpot,
                     "dt": dt,
                     "dt_over_critical": dt / critical,
                     "threads": threads,
@@ -101,14 +108,14 @@ def main(argv: list[str] | None = None) -> None:
                 if errors:
                     row["status"] = "refused: " + errors[0].message
                     rows.append(row)
-                    print(f"model {name}, dt = {dt:g}: refused ({errors[0].message})")
+                    print(f"model {name}, {dashpot}, dt = {dt:g}: refused ({errors[0].message})")
                     break
                 try:
                     row |= timed_run(scene, args.duration, threads)
                 except deem.UnstableError as error:
                     row["status"] = f"unstable: {error}"
                     rows.append(row)
-                    print(f"model {name}, dt = {dt:g}: {row['status']}")
+                    print(f"model {name}, {dashpot}, dt = {dt:g}: {row['status']}")
                     break
                 particle_steps = row["steps"] * row["particles"]
                 row["ns_per_particle_step"] = row["wall"] / particle_steps * 1e9
@@ -118,7 +125,8 @@ def main(argv: list[str] | None = None) -> None:
                 row["load_average"] = os.getloadavg()[0]
                 rows.append(row)
                 print(
-                    f"model {name}, dt = {dt:g} s, {threads} thread(s): {row['wall']:.1f} s wall, "
+                    f"model {name}, {dashpot}, dt = {dt:g} s, {threads} thread(s): "
+                    f"{row['wall']:.1f} s wall, {row['cpu']:.1f} s CPU, "
                     f"{row['ns_per_particle_step']:.0f} ns/particle-step, "
                     f"20 s of shaking ~ {row['wall_for_20_s']:.0f} s"
                 )
@@ -128,6 +136,7 @@ def main(argv: list[str] | None = None) -> None:
         c
         for c in (
             "model",
+            "dashpot",
             "dt",
             "dt_over_critical",
             "threads",
@@ -156,21 +165,20 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def plot(table: pl.DataFrame, path: Path) -> None:
-    """ns per particle-step per model and step, bars per thread count."""
-    fig, ax = plt.subplots(figsize=(7, 4))
-    labels = [
-        f"model {r['model']}\ndt = {r['dt']:g} s"
-        for r in table.unique(["model", "dt"], maintain_order=True).iter_rows(named=True)
-    ]
+    """ns per particle-step per model, dashpot and step, bars per thread count."""
+
+    def label(r: dict) -> str:
+        return f"model {r['model']}\n{r['dashpot']}\ndt = {r['dt']:g} s"
+
+    keys = ["model", "dashpot", "dt"]
+    labels = [label(r) for r in table.unique(keys, maintain_order=True).iter_rows(named=True)]
+    fig, ax = plt.subplots(figsize=(max(7.0, 1.3 * len(labels)), 4))
     threads = sorted(table["threads"].unique().to_list())
     width = 0.8 / max(1, len(threads))
     for k, n in enumerate(threads):
         part = table.filter(pl.col("threads") == n)
         ax.bar(
-            [
-                labels.index(f"model {r['model']}\ndt = {r['dt']:g} s") + k * width
-                for r in part.iter_rows(named=True)
-            ],
+            [labels.index(label(r)) + k * width for r in part.iter_rows(named=True)],
             part["ns_per_particle_step"],
             width,
             label=f"{n} thread{'s' if n > 1 else ''}",

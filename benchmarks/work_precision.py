@@ -45,7 +45,8 @@ The scenes (docs/accuracy.md says why these quantities and times):
 is the dashpot axis (``deem.Scene(dashpot=...)``, docs/design.md section 18), each
 measured against the same reference run (the first dashpot's); ``--coarser N`` adds N
 rungs above the ladder (twice, four times ... its largest step), where only a dashpot
-stable beyond the damped limit is expected to converge. Beside the wall time each run's
+stable beyond the damped limit is expected to converge; ``--ladder`` replaces the
+scenes' ladders by the steps given. Beside the wall time each run's
 CPU time (``time.process_time``, one thread) is kept: on a loaded machine it is the
 fairer cost. ``work_precision_panels.png``: one panel per scene, the largest error over
 the scene's quantities against CPU time, one line per method and dashpot.
@@ -472,6 +473,12 @@ def main(argv: list[str] | None = None) -> None:
     )
     parser.add_argument("--coarser", type=int, default=0, help="rungs above the ladder")
     parser.add_argument(
+        "--ladder",
+        type=float,
+        nargs="+",
+        help="time steps [s], largest first, in place of each scene's ladder",
+    )
+    parser.add_argument(
         "--redraw",
         nargs="+",
         type=Path,
@@ -496,9 +503,13 @@ def main(argv: list[str] | None = None) -> None:
     unknown = set(dashpots) - set(DASHPOTS)
     if unknown:
         raise SystemExit(f"--dashpots: unknown {', '.join(sorted(unknown))}")
+    cases = {name: CASES[name] for name in args.scenes}
+    if args.ladder:
+        ladder = tuple(sorted(args.ladder, reverse=True))
+        cases = {name: dataclasses.replace(case, ladder=ladder) for name, case in cases.items()}
     tables = [
-        ladder_table(CASES[name], method, args.out, args.refine, dashpots, args.coarser)
-        for name in args.scenes
+        ladder_table(cases[name], method, args.out, args.refine, dashpots, args.coarser)
+        for name in cases
         for method in methods
     ]
     table = pl.concat(tables)
