@@ -22,6 +22,8 @@ use super::quartic::{halley_pair, pade_guesses, pair_guesses, quartic_real_roots
 use super::{Contact, Proximity};
 use crate::math::{perp, Real, Vector};
 use crate::shape::Ellipse;
+#[cfg(target_arch = "x86_64")]
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// An ellipse–ellipse contact: the contact itself plus what the chord method found.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -277,10 +279,14 @@ pub fn ellipse_ellipse(
     if separates(d2, hp1 * hp1 + hp2 * hp2, hq1 * hq1 + hq2 * hq2) {
         return Proximity::Separated;
     }
-    chord_method(p, q, d, warm)
+    chord_method(p, q, warm)
 }
 
-/// The chord method for a pair that passed the cheap rejections (`d = c_q - c_p`).
+/// Whether the CPU has AVX, once [`chord_method_detected`] has asked (false before).
+#[cfg(target_arch = "x86_64")]
+static AVX: AtomicBool = AtomicBool::new(false);
+
+/// The chord method for a pair that passed the cheap rejections.
 /// NOTE: the kernel itself is out of line, so that the rejections, which most candidate
 /// pairs of a neighbour list end in, inline into the caller; this choice of its copy
 /// inlines there too (a call level less on every pair that reaches the kernel). On
@@ -289,31 +295,35 @@ pub fn ellipse_ellipse(
 /// while every arithmetic operation stays the same IEEE operation (AVX adds no fused
 /// multiply-add), so both copies give the same results bit for bit. (A copy for
 /// AVX-512VL, whose 32 registers take a third of the stack traffic off, measured 5 %
-/// slower on the step bench.)
+/// slower on the step bench.) Every path here ends in a tail call with the caller's
+/// three arguments, so that the rejections before it need no stack frame: the
+/// detection, which calls into `std` the first time, is out of line, and the kernel
+/// takes the center offset from the centers again rather than on the stack.
 #[inline(always)]
-fn chord_method(
+fn chord_method(p: &Ellipse, q: &Ellipse, warm: Option<&[Vector; 2]>) -> Proximity<EllipseContact> {
+    #[cfg(target_arch = "x86_64")]
+    if AVX.load(Ordering::Relaxed) {
+        // SAFETY: the CPU supports AVX (`AVX` is set only once it was detected).
+        return unsafe { chord_method_avx(p, q, warm) };
+    }
+    chord_method_detected(p, q, warm)
+}
+
+/// [`chord_method`] before AVX is known to be there: detects it (and records it in
+/// `AVX`), then takes the copy it allows.
+#[inline(never)]
+fn chord_method_detected(
     p: &Ellipse,
     q: &Ellipse,
-    d: Vector,
     warm: Option<&[Vector; 2]>,
 ) -> Proximity<EllipseContact> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
+        AVX.store(true, Ordering::Relaxed);
         // SAFETY: the CPU supports AVX (detected just above).
-        return unsafe { chord_method_avx(p, q, d, warm) };
+        return unsafe { chord_method_avx(p, q, warm) };
     }
-    chord_method_baseline(p, q, d, warm)
-}
-
-/// [`chord_body`] compiled for the target's baseline (see [`chord_method`]).
-#[inline(never)]
-fn chord_method_baseline(
-    p: &Ellipse,
-    q: &Ellipse,
-    d: Vector,
-    warm: Option<&[Vector; 2]>,
-) -> Proximity<EllipseContact> {
-    chord_body(p, q, d, warm)
+    chord_body(p, q, warm)
 }
 
 /// [`chord_body`] compiled for AVX (see [`chord_method`]).
@@ -323,21 +333,17 @@ fn chord_method_baseline(
 fn chord_method_avx(
     p: &Ellipse,
     q: &Ellipse,
-    d: Vector,
     warm: Option<&[Vector; 2]>,
 ) -> Proximity<EllipseContact> {
-    chord_body(p, q, d, warm)
+    chord_body(p, q, warm)
 }
 
 /// The body of [`chord_method`].
 #[inline(always)]
-fn chord_body(
-    p: &Ellipse,
-    q: &Ellipse,
-    d: Vector,
-    warm: Option<&[Vector; 2]>,
-) -> Proximity<EllipseContact> {
-    // NOTE: recomputed rather than passed, so that the rejections keep it in registers.
+fn chord_body(p: &Ellipse, q: &Ellipse, warm: Option<&[Vector; 2]>) -> Proximity<EllipseContact> {
+    // NOTE: recomputed rather than passed (the same operations as the rejections'), so
+    // that the rejections keep them in registers and call the kernel without a frame.
+    let d = q.center - p.center;
     let o = Offset::new(p, q, d);
     // A pair that did not touch at the last step is most often a near miss, which
     // would take the full solve: one more separating axis first. (One that touched
@@ -715,18 +721,16 @@ mod tests {
             let reach = p.support(u) + q0.support(u);
             let c = p.center + u * (reach * (1.0 - 0.5 * uniform() * uniform()));
             let q = Ellipse::new_unchecked(c, q0.a, q0.b, q0.axis);
-            let d = q.center - p.center;
-            let cold = chord_body(&p, &q, d, None);
+            let cold = chord_body(&p, &q, None);
             // SAFETY: AVX was detected above.
-            assert_eq!(unsafe { chord_method_avx(&p, &q, d, None) }, cold);
+            assert_eq!(unsafe { chord_method_avx(&p, &q, None) }, cold);
             if let Proximity::Touching(c) = cold {
                 touching += 1;
                 let shift = Vector::new(1e-5 * uniform(), -1e-5 * uniform());
                 let q2 = Ellipse::new_unchecked(q.center + shift, q.a, q.b, q.axis);
-                let d2 = q2.center - p.center;
-                let warm = chord_body(&p, &q2, d2, Some(&c.chord));
+                let warm = chord_body(&p, &q2, Some(&c.chord));
                 // SAFETY: as above.
-                let avx = unsafe { chord_method_avx(&p, &q2, d2, Some(&c.chord)) };
+                let avx = unsafe { chord_method_avx(&p, &q2, Some(&c.chord)) };
                 assert_eq!(avx, warm);
             }
         }
