@@ -311,10 +311,42 @@ impl GrainChunk<'_> {
     /// the packing: each grain's state is loaded once and stays in registers, and at
     /// 50,000 grains (past L2) the arrays are streamed once a step instead of up to
     /// three times.
+    ///
+    /// On x86-64 CPUs with AVX the loop runs a copy of itself compiled for AVX, the
+    /// same IEEE operations (no fused multiply-add) with fewer register copies, as the
+    /// pair loop does (`pairs::evaluate_all`).
+    #[inline(always)]
+    fn grains<S: Fn(usize) -> (Vector, Real), M: Medium>(
+        &mut self,
+        kick: ChunkKick<S>,
+        drift: ChunkDrift,
+        medium: M,
+    ) -> (Option<usize>, bool) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX (detected just above).
+            return unsafe { self.grains_avx(kick, drift, medium) };
+        }
+        self.grains_body(kick, drift, medium)
+    }
+
+    /// [`GrainChunk::grains_body`] compiled for AVX (see [`GrainChunk::grains`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn grains_avx<S: Fn(usize) -> (Vector, Real), M: Medium>(
+        &mut self,
+        kick: ChunkKick<S>,
+        drift: ChunkDrift,
+        medium: M,
+    ) -> (Option<usize>, bool) {
+        self.grains_body(kick, drift, medium)
+    }
+
+    /// The body of [`GrainChunk::grains`].
     // `x - x` below is the finiteness test, not a slip (see the comment there).
     #[allow(clippy::eq_op)]
     #[inline(always)]
-    fn grains<S: Fn(usize) -> (Vector, Real), M: Medium>(
+    fn grains_body<S: Fn(usize) -> (Vector, Real), M: Medium>(
         &mut self,
         kick: ChunkKick<S>,
         drift: ChunkDrift,

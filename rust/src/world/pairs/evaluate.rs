@@ -381,12 +381,57 @@ impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, 
 /// Returns the first pair found contained, if any. `springs` are the pairs' rolling
 /// springs for `rolling` (see [`evaluate`]). With `E`, each pair's energy accounting is
 /// in `energy` (one per pair; unread without `E`).
+///
+/// On x86-64 CPUs with AVX the loop runs a copy of itself compiled for AVX: its
+/// three-operand instructions drop most of the register copies of the SSE2 baseline,
+/// and since AVX has no fused multiply-add every operation is the same IEEE operation,
+/// so both copies give the same bits (as the chord kernel's, `contact::ellipse_ellipse`).
 #[allow(clippy::too_many_arguments)] // reason: the pair arrays and the grains' sums, one call site
 pub fn evaluate_all<const E: bool, L: PairLaws, R: Rolling>(
     slots: &mut [PairSlot],
     chords: &mut [ChordHistory],
     springs: &mut [R::Spring],
     energy: &mut [PairEnergy],
+    cx: &PairContext,
+    model: (L, R),
+    force: &mut [Vector],
+    torque: &mut [Real],
+) -> Option<usize> {
+    let pairs = (slots, chords, springs, energy);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX (detected just above).
+        return unsafe { evaluate_all_avx::<E, L, R>(pairs, cx, model, force, torque) };
+    }
+    evaluate_all_body::<E, L, R>(pairs, cx, model, force, torque)
+}
+
+/// The arrays of the pairs [`evaluate_all`] reads and writes: the slots, their chords,
+/// rolling springs and energy accounting.
+type PairArrays<'a, S> = (
+    &'a mut [PairSlot],
+    &'a mut [ChordHistory],
+    &'a mut [S],
+    &'a mut [PairEnergy],
+);
+
+/// [`evaluate_all_body`] compiled for AVX (see [`evaluate_all`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn evaluate_all_avx<const E: bool, L: PairLaws, R: Rolling>(
+    pairs: PairArrays<R::Spring>,
+    cx: &PairContext,
+    model: (L, R),
+    force: &mut [Vector],
+    torque: &mut [Real],
+) -> Option<usize> {
+    evaluate_all_body::<E, L, R>(pairs, cx, model, force, torque)
+}
+
+/// The body of [`evaluate_all`].
+#[inline(always)]
+fn evaluate_all_body<const E: bool, L: PairLaws, R: Rolling>(
+    (slots, chords, springs, energy): PairArrays<R::Spring>,
     cx: &PairContext,
     model: (L, R),
     force: &mut [Vector],
