@@ -72,7 +72,13 @@ fn contact<R: Response>(
     // side whose kind is known only at run time is built in memory and matched there),
     // a disk's circle given only where a kernel reads it.
     let found = if j < n {
-        grains_contact((gi, &e[i]), (&grains[j], &e[j]), method, response)
+        let gj = &grains[j];
+        if gi.disk && gj.disk {
+            // Two disks: no `ellipse` entry is read, none is looked up.
+            pair_contact(disk(gi, None), disk(gj, None), method, response)
+        } else {
+            grains_contact((gi, &e[i]), (gj, &e[j]), method, response)
+        }
     } else {
         let wall = Side::Wall(&walls[j - n]);
         if gi.disk {
