@@ -423,3 +423,83 @@ impl GrainChunk<'_> {
         (first, moved)
     }
 }
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::law::Material;
+    use crate::world::spec::{ParticleSpec, SceneSpec};
+
+    /// The pass's AVX copy and its baseline give the same bits: disks and ellipses, one
+    /// bonded, each kicked and drifted from arbitrary forces and velocities.
+    #[test]
+    fn the_avx_copy_of_the_pass_gives_the_same_bits() {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            return;
+        }
+        let mut seed = 7u64;
+        let mut uniform = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as Real / (1u64 << 53) as Real - 0.5
+        };
+        let list: Vec<ParticleSpec> = (0..40)
+            .map(|k| {
+                let x = Vector::new(0.03 * k as Real, 0.01 * uniform());
+                let mut s = if k % 3 == 0 {
+                    ParticleSpec::ellipse(x, 0.012, 0.008, uniform())
+                } else {
+                    ParticleSpec::disk(x, 0.01)
+                };
+                s.velocity = Vector::new(uniform(), uniform());
+                s.omega = 10.0 * uniform();
+                s.bonded = k == 5;
+                s
+            })
+            .collect();
+        let m = Material::from_row([2000.0, 3e4, 1e4, 5.0, 5.0, 0.5]);
+        let mut p = Particles::from_spec(&SceneSpec::new(list, vec![], m, 1e-4));
+        for k in 0..p.len() {
+            p.force[k] = Vector::new(uniform(), uniform());
+            p.torque[k] = 1e-3 * uniform();
+            p.acceleration[k] = Vector::new(uniform(), uniform());
+            p.angular_acceleration[k] = 100.0 * uniform();
+        }
+        let since = p.position.clone();
+        let run = |mut p: Particles, avx: bool| {
+            let mut grains = vec![Grain::default(); p.len()];
+            let (force, torque) = (p.force.clone(), p.torque.clone());
+            let (n, ellipses) = (p.len(), p.any_ellipse);
+            let mut chunk = GrainChunk {
+                acceleration: &mut p.acceleration,
+                angular_acceleration: &mut p.angular_acceleration,
+                velocity: &mut p.velocity,
+                omega: &mut p.omega,
+                position: &mut p.position,
+                angle: &mut p.angle,
+                axis: &mut p.axis,
+                ellipse: &mut p.ellipse,
+                grains: &mut grains,
+                inverse_mass: &p.inverse_mass,
+                inverse_inertia: &p.inverse_inertia,
+                shape: &p.shape,
+                bonded: &p.bonded,
+                ellipses,
+                base: 0,
+            };
+            let sums = |k: usize| (force[k], torque[k]);
+            let kick = Some((sums, 0.5e-4));
+            let drift = Some((1e-4, &since[..n], 1e-8));
+            let medium = Dry(Vector::new(0.3, -9.81));
+            let found = if avx {
+                // SAFETY: the CPU supports AVX (tested above).
+                unsafe { chunk.grains_avx(kick, drift, medium) }
+            } else {
+                chunk.grains_body(kick, drift, medium)
+            };
+            format!("{found:?} {grains:?} {p:?}")
+        };
+        assert_eq!(run(p.clone(), true), run(p, false));
+    }
+}
