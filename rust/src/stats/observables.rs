@@ -71,8 +71,10 @@ pub struct AreaGauge {
     origin: Real,
     width: Real,
     reference: Real,
-    /// Scratch: `(column, top)` of every column each grain covers.
+    /// Scratch: `(column, top)` of every column each grain covers (grains spread out).
     top: Vec<(Real, Real)>,
+    /// Scratch: the highest top of each column the grains span (grains close together).
+    highest: Vec<Real>,
 }
 
 /// `(half-width in x, top(x))` of a grain: the highest boundary point above `x`, if the
@@ -98,6 +100,16 @@ fn grain_top(kind: ShapeKind, [a, b]: [Real; 2], c: Vector, axis: Vector, x: Rea
     }
 }
 
+/// The body x-axis of a grain at `angle` as the gauge reads it: `unit(angle)` for an
+/// ellipse (what the step keeps, `Particles::axis`); a disk's is never read.
+#[inline]
+fn body_axis(kind: ShapeKind, angle: Real) -> Vector {
+    match kind {
+        ShapeKind::Disk => Vector::new(1.0, 0.0),
+        ShapeKind::Ellipse => unit(angle),
+    }
+}
+
 /// Half-width of a grain's extent in x: the support function along x.
 #[inline]
 fn half_width(kind: ShapeKind, [a, b]: [Real; 2], axis: Vector) -> Real {
@@ -120,14 +132,14 @@ impl AreaGauge {
     /// The gauge of an assembly, with its reference state (`reference_position`,
     /// `reference_angle`) measured as the static area.
     pub fn new(p: &Particles) -> Self {
-        let axes: Vec<Vector> = p.reference_angle.iter().map(|&a| unit(a)).collect();
         let mut floor = Real::INFINITY;
         let mut origin = Real::INFINITY;
         let mut width = Real::INFINITY;
         for k in 0..p.len() {
             let c = p.reference_position[k];
-            floor = floor.min(c.y - half_height(p.shape[k], p.semi_axes[k], axes[k]));
-            origin = origin.min(c.x - half_width(p.shape[k], p.semi_axes[k], axes[k]));
+            let axis = body_axis(p.shape[k], p.reference_angle[k]);
+            floor = floor.min(c.y - half_height(p.shape[k], p.semi_axes[k], axis));
+            origin = origin.min(c.x - half_width(p.shape[k], p.semi_axes[k], axis));
             width = width.min(0.5 * p.semi_axes[k][0].min(p.semi_axes[k][1]));
         }
         let mut gauge = AreaGauge {
@@ -136,8 +148,9 @@ impl AreaGauge {
             width,
             reference: 0.0,
             top: Vec::new(),
+            highest: Vec::new(),
         };
-        gauge.reference = gauge.area(p, &p.reference_position, &axes);
+        gauge.reference = gauge.area(p, &p.reference_position, &p.reference_angle);
         gauge
     }
 
@@ -146,39 +159,95 @@ impl AreaGauge {
         self.reference
     }
 
-    /// The area of the grains of `p` at `position` with body axes `axis` [m^2].
-    pub fn area(&mut self, p: &Particles, position: &[Vector], axis: &[Vector]) -> Real {
+    /// The area of the grains of `p` at `position` with orientations `angle` [m^2].
+    pub fn area(&mut self, p: &Particles, position: &[Vector], angle: &[Real]) -> Real {
         if p.is_empty() {
             return 0.0;
         }
-        // NOTE: one (column, top) entry per column a grain covers, sorted, rather than
-        // an array over the whole x range: grains far apart would need a column for
-        // every gap. Summing the groups in column order keeps the result independent of
-        // the grains' order.
-        let column = |x: Real| ((x - self.origin) / self.width).floor();
-        self.top.clear();
+        // NOTE: each column's highest top in an array over the columns the grains span
+        // when that array is no larger than a list of (column, top) entries, one per
+        // column each grain covers, sorted (grains far apart would need an array column
+        // for every gap). Both take each column's highest top (by `total_cmp`) and sum
+        // the columns in order: the same sum, independent of the grains' order.
+        let (mut lo, mut hi, mut entries) = (Real::INFINITY, Real::NEG_INFINITY, 0);
         for k in 0..p.len() {
-            let h = half_width(p.shape[k], p.semi_axes[k], axis[k]);
-            let first = column(position[k].x - h);
-            let count = (column(position[k].x + h) - first) as usize + 1;
+            let (_, first, count) = self.columns(p, position, angle, k);
+            lo = lo.min(first);
+            hi = hi.max(first + (count - 1) as Real);
+            entries += count;
+        }
+        let mut sum = 0.0;
+        if hi - lo < (2 * entries) as Real {
+            let mut highest = std::mem::take(&mut self.highest);
+            highest.clear();
+            highest.resize((hi - lo) as usize + 1, Real::NEG_INFINITY);
+            self.tops(p, position, angle, |col, y| {
+                let top = &mut highest[(col - lo) as usize];
+                if y.total_cmp(top).is_gt() {
+                    *top = y;
+                }
+            });
+            // A grain's top is finite: -inf marks a column above which there is none.
+            for &y in highest.iter().filter(|&&y| y > Real::NEG_INFINITY) {
+                sum += self.width * (y - self.floor);
+            }
+            self.highest = highest;
+        } else {
+            let mut top = std::mem::take(&mut self.top);
+            top.clear();
+            self.tops(p, position, angle, |col, y| top.push((col, y)));
+            top.sort_unstable_by(|l, r| l.0.total_cmp(&r.0).then(l.1.total_cmp(&r.1)));
+            for (k, &(col, y)) in top.iter().enumerate() {
+                // The last entry of each column holds its highest top.
+                if top.get(k + 1).is_none_or(|next| next.0 != col) {
+                    sum += self.width * (y - self.floor);
+                }
+            }
+            self.top = top;
+        }
+        sum
+    }
+
+    /// Grain `k`'s body axis and the columns it covers, `first..first + count`.
+    #[inline]
+    fn columns(
+        &self,
+        p: &Particles,
+        position: &[Vector],
+        angle: &[Real],
+        k: usize,
+    ) -> (Vector, Real, usize) {
+        let axis = body_axis(p.shape[k], angle[k]);
+        let h = half_width(p.shape[k], p.semi_axes[k], axis);
+        let column = |x: Real| ((x - self.origin) / self.width).floor();
+        let first = column(position[k].x - h);
+        (
+            axis,
+            first,
+            (column(position[k].x + h) - first) as usize + 1,
+        )
+    }
+
+    /// Hands `(column, top)` of every column each grain covers to `visit`, grain by
+    /// grain, a grain's columns left to right.
+    #[inline]
+    fn tops(
+        &self,
+        p: &Particles,
+        position: &[Vector],
+        angle: &[Real],
+        mut visit: impl FnMut(Real, Real),
+    ) {
+        for k in 0..p.len() {
+            let (axis, first, count) = self.columns(p, position, angle, k);
             for i in 0..count {
                 let col = first + i as Real;
                 let x = self.origin + (col + 0.5) * self.width;
-                if let Some(y) = grain_top(p.shape[k], p.semi_axes[k], position[k], axis[k], x) {
-                    self.top.push((col, y));
+                if let Some(y) = grain_top(p.shape[k], p.semi_axes[k], position[k], axis, x) {
+                    visit(col, y);
                 }
             }
         }
-        self.top
-            .sort_unstable_by(|l, r| l.0.total_cmp(&r.0).then(l.1.total_cmp(&r.1)));
-        let mut sum = 0.0;
-        for (k, &(col, y)) in self.top.iter().enumerate() {
-            // The last entry of each column holds its highest top.
-            if self.top.get(k + 1).is_none_or(|next| next.0 != col) {
-                sum += self.width * (y - self.floor);
-            }
-        }
-        sum
     }
 }
 
@@ -215,7 +284,7 @@ pub fn observe(world: &World, gauge: &mut AreaGauge) -> Observables {
         sliding += (s.touching && s.sliding) as u64;
         four += (s.touching && h.four_crossings) as u64;
     }
-    let area = gauge.area(p, &p.position, &p.axis);
+    let area = gauge.area(p, &p.position, &p.angle);
     let (elastic, deepest) = world.contact_survey();
     let (max_overlap_ratio, deepest) = match deepest {
         Some((ratio, i, j)) => (ratio, [i as i64, j as i64]),
@@ -272,6 +341,32 @@ mod tests {
             .sum();
         assert!((g.reference() - exact_midpoint).abs() < 1e-12);
         assert!((g.reference() - (0.5 * PI + 2.0)).abs() < 0.1);
+    }
+
+    #[test]
+    fn the_envelope_of_stacked_disks_is_the_upper_ones_close_together_or_far_apart() {
+        // Disks of radius 1 at (0, 0) and (0, 1.5): floor y = -1, top(x) = 1.5 +
+        // sqrt(1 - x^2), on columns w = 0.5 centred at +-0.25, +-0.75 (the midpoint
+        // rule). Close together the gauge keeps an array over the columns; with a copy
+        // of the pair 1,000 m away (2,000 columns on, each copy's columns where the
+        // first's are) a sorted list of entries: each column's top is the upper disk's.
+        let midpoint: Real = [-0.75, -0.25, 0.25, 0.75]
+            .iter()
+            .map(|x: &Real| 0.5 * (1.5 + (1.0 - x * x).sqrt() + 1.0))
+            .sum();
+        let pair = |x: Real| [0.0, 1.5].map(|y| ParticleSpec::disk(Vector::new(x, y), 1.0));
+        let close = AreaGauge::new(&particles(pair(0.0).to_vec()));
+        assert!(
+            (close.reference() - midpoint).abs() < 1e-12,
+            "{}",
+            close.reference()
+        );
+        let far = AreaGauge::new(&particles([pair(0.0), pair(1000.0)].concat()));
+        assert!(
+            (far.reference() - 2.0 * midpoint).abs() < 1e-12,
+            "{}",
+            far.reference()
+        );
     }
 
     #[test]

@@ -78,7 +78,7 @@ pub fn cross_section_area(spec: &SceneSpec) -> Result<Real, DeemError> {
     spec.validate()?;
     let p = Particles::from_spec(spec);
     let mut gauge = AreaGauge::new(&p);
-    Ok(gauge.area(&p, &p.position, &p.axis))
+    Ok(gauge.area(&p, &p.position, &p.angle))
 }
 
 #[cfg(test)]

@@ -38,7 +38,7 @@
 //! pair order after the pair loop: the totals are the same bits on any number of
 //! threads.
 
-use super::fluid::{self, Liquid};
+use super::fluid::Liquid;
 use super::pairs::{PairSlot, RollingStep};
 use super::particles::Particles;
 use crate::law::LinearDashpot;
@@ -278,7 +278,7 @@ impl EnergyTotals {
 pub struct LiquidBook {
     /// Each grain's velocity and spin before the pass being booked.
     before: Vec<(Vector, Real)>,
-    /// Each grain's body axis before it ([`fluid::body_axis`]).
+    /// Each grain's body axis before it ([`Particles::axis`]).
     axes: Vec<Vector>,
 }
 
@@ -297,8 +297,7 @@ impl LiquidBook {
         self.before
             .extend(p.velocity.iter().zip(&p.omega).map(|(&v, &w)| (v, w)));
         self.axes.clear();
-        self.axes
-            .extend((0..p.len()).map(|k| fluid::body_axis(p, k)));
+        self.axes.extend((0..p.len()).map(|k| p.axis(k)));
     }
 
     /// The terms of the kick of `h` that closed a step in `liquid` (the liquid at the
@@ -316,7 +315,7 @@ impl LiquidBook {
     /// change of the added mass's kinetic energy as the drift turned the grains.
     pub fn opening(&self, p: &Particles, liquid: &Liquid, h: Real) -> [Real; 2] {
         self.kicks(p, liquid, h, false, |k, _, end, axis| {
-            liquid.added_energy(k, end, fluid::body_axis(p, k)) - liquid.added_energy(k, end, axis)
+            liquid.added_energy(k, end, p.axis(k)) - liquid.added_energy(k, end, axis)
         })
     }
 

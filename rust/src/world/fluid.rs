@@ -386,16 +386,6 @@ fn moments(r0: Real, a: Real, lambda: Real, h: Real) -> (Real, Real) {
     (h * (r0 * p1 + a * h * phi2(z, p1)), h * square)
 }
 
-/// The body axis the liquid's added mass of grain `k` is taken along: an ellipse's
-/// major axis; a disk's added mass is isotropic, and any axis will do (`+x`).
-pub fn body_axis(p: &Particles, k: usize) -> Vector {
-    if p.shape[k] == ShapeKind::Ellipse {
-        p.axis[k]
-    } else {
-        Vector::new(1.0, 0.0)
-    }
-}
-
 impl Liquid<'_> {
     /// Grain `i`'s buoyant mass `m - m_f` [kg]: its potential energy in the liquid is
     /// that of a grain of this mass.
@@ -411,7 +401,7 @@ impl Liquid<'_> {
         let (_, ia) = self.fluid.added[i];
         let (v, w) = (p.velocity[i], p.omega[i]);
         (
-            0.5 * p.mass[i] * v.norm_squared() + self.added_energy(i, v, body_axis(p, i)),
+            0.5 * p.mass[i] * v.norm_squared() + self.added_energy(i, v, p.axis(i)),
             0.5 * (p.inertia[i] + ia) * w * w,
         )
     }

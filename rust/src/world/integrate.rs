@@ -181,7 +181,6 @@ pub fn pass(
             p.omega,
             p.position,
             p.angle,
-            p.axis,
             p.ellipse,
             grains
         ),
@@ -192,7 +191,6 @@ pub fn pass(
          omega: Real,
          position: Vector,
          angle: Real,
-         axis: Vector,
          ellipse: Ellipse,
          grains: Grain| {
             let len = velocity.len();
@@ -203,8 +201,7 @@ pub fn pass(
                 omega: &mut omega[..len],
                 position: &mut position[..len],
                 angle: &mut angle[..len],
-                axis: &mut axis[..len],
-                ellipse: &mut ellipse[..len],
+                ellipse,
                 grains: &mut grains[..len],
                 inverse_mass: part(inverse_mass, base, len),
                 inverse_inertia: part(inverse_inertia, base, len),
@@ -237,7 +234,7 @@ struct GrainChunk<'a> {
     omega: &'a mut [Real],
     position: &'a mut [Vector],
     angle: &'a mut [Real],
-    axis: &'a mut [Vector],
+    /// The chunk's `Particles::ellipse`, empty in a scene without ellipses.
     ellipse: &'a mut [Ellipse],
     grains: &'a mut [Grain],
     inverse_mass: &'a [Real],
@@ -327,7 +324,7 @@ impl GrainChunk<'_> {
         );
         let (velocity, omega) = (&mut self.velocity[..len], &mut self.omega[..len]);
         let (position, angle) = (&mut self.position[..len], &mut self.angle[..len]);
-        let (axis, ellipse) = (&mut self.axis[..len], &mut self.ellipse[..len]);
+        let ellipse = &mut self.ellipse[..if self.ellipses { len } else { 0 }];
         let grains = &mut self.grains[..len];
         let (inverse_mass, inverse_inertia) =
             (&self.inverse_mass[..len], &self.inverse_inertia[..len]);
@@ -338,10 +335,9 @@ impl GrainChunk<'_> {
             if !bonded[k] {
                 let (mut v, mut w) = (velocity[k], omega[k]);
                 let (mut a, mut al) = (acceleration[k], alpha[k]);
-                // The body axis a medium reads: a disk's `axis` is whatever it was built
-                // with (a restart rebuilds it from the current angle), so +x.
+                // The body axis a medium reads (a disk's: +x, `Particles::axis`).
                 let body = if shape[k] == ShapeKind::Ellipse {
-                    axis[k]
+                    ellipse[k].axis
                 } else {
                     Vector::new(1.0, 0.0)
                 };
@@ -366,13 +362,11 @@ impl GrainChunk<'_> {
                     position[k] += v * dt;
                     angle[k] += w * dt;
                     moved |= (position[k] - since[k]).norm_squared() > limit;
-                    // A disk's contacts never read its axis: skip the sin/cos. Nor does
-                    // a disk-only scene read a disk's `ellipse` entry: skip that stream
-                    // (64 B a grain) there.
+                    // A disk's contacts never read its axis: skip the sin/cos. A scene
+                    // without ellipses keeps no `ellipse` entries.
                     if shape[k] == ShapeKind::Ellipse {
-                        axis[k] = unit(angle[k]);
                         ellipse[k].center = position[k];
-                        ellipse[k].axis = axis[k];
+                        ellipse[k].axis = unit(angle[k]);
                     } else if self.ellipses {
                         ellipse[k].center = position[k];
                     }

@@ -24,8 +24,8 @@ use fluid::Fluid;
 use integrate::Forces;
 use pairs::{split_mobility, Dashpot, Implicit};
 use pairs::{
-    ChordHistory, Epsd, Grain, GrainArrays, Hertz, Incidence, Linear, NoRolling, PairContext,
-    PairForce, PairLaws, PairSlot, Rolling,
+    ChordHistory, Chords, Epsd, Grain, GrainArrays, Hertz, Incidence, Linear, NoRolling,
+    PairContext, PairForce, PairLaws, PairSlot, Rolling,
 };
 use particles::Particles;
 use spec::{Continuation, SceneSpec};
@@ -59,8 +59,9 @@ pub struct World {
     pub step: u64,
     /// Candidate pairs with their contact history, sorted by `(i, j)`.
     pub pairs: Vec<PairSlot>,
-    /// The chord history of each pair in `pairs` (ellipse pairs only).
-    pub chords: Vec<ChordHistory>,
+    /// The chord history of each pair in `pairs` (ellipse pairs only; stored only in a
+    /// scene with an ellipse).
+    pub chords: Chords,
     /// How many times the candidate list was rebuilt.
     pub rebuilds: u64,
     /// How ellipse pairs are solved.
@@ -170,7 +171,7 @@ impl World {
             time: spec.time,
             step: spec.step,
             pairs: Vec::new(),
-            chords: Vec::new(),
+            chords: Chords::new(ellipses > 0),
             rebuilds: 0,
             contact_method: spec.contact_method,
             laws,
@@ -266,7 +267,14 @@ impl World {
         }
         let (p, grains, walls) = (&self.particles, &self.grains, &self.walls);
         let mut history = self.chords[q];
-        match pairs::geometry(slot, &mut history, p, grains, walls, self.contact_method) {
+        match pairs::geometry(
+            slot,
+            Some(&mut history),
+            p,
+            grains,
+            walls,
+            self.contact_method,
+        ) {
             Proximity::Touching(c) => Some(c),
             Proximity::Separated | Proximity::Contained => None,
         }
@@ -343,7 +351,7 @@ impl World {
                 let (springs, scratch) = (&mut self.rolling_springs, &mut self.rolling_scratch);
                 pairs::carry(&self.pairs, springs, &self.keys, scratch);
             }
-            pairs::merge(&mut self.pairs, &mut self.chords, &self.keys);
+            self.chords.merge(&mut self.pairs, &self.keys);
             self.incidence.invalidate();
         }
         if let Some(d) = &mut self.drives {
@@ -369,7 +377,7 @@ impl World {
             if slot.key() != (h.i, h.j) {
                 continue;
             }
-            let (method, history) = (self.contact_method, &mut self.chords[k]);
+            let (method, history) = (self.contact_method, self.chords.get_mut(k));
             let (p, grains) = (&self.particles, &self.grains);
             if let Proximity::Touching(c) =
                 pairs::geometry(slot, history, p, grains, &self.walls, method)
@@ -404,7 +412,9 @@ impl World {
                 slot.tangential_spring = c.tangential;
                 slot.normal = c.normal;
                 slot.point = c.point;
-                self.chords[k].chord = c.chord;
+                if let Some(history) = self.chords.get_mut(k) {
+                    history.chord = c.chord;
+                }
                 if !self.rolling.is_empty() {
                     self.rolling_springs[k] = c.rolling;
                 }
@@ -546,7 +556,7 @@ impl World {
             // over the pairs), the same terms in the same order as `Forces::Gather`.
             pairs::evaluate_all::<E, L, R>(
                 &mut self.pairs,
-                &mut self.chords,
+                self.chords.stored_mut(),
                 springs,
                 &mut energy,
                 &cx,
@@ -560,11 +570,13 @@ impl World {
             }
             self.pair_forces
                 .resize(self.pairs.len(), PairForce::default());
+            // Empty where the scene keeps no chords: each chunk's is then empty.
+            let chords = self.chords.stored_mut();
             if E {
                 chunked!(
                     self.exec,
                     n,
-                    (self.pairs, self.chords, springs, self.pair_forces, energy),
+                    (self.pairs, chords, springs, self.pair_forces, energy),
                     |base,
                      slots: PairSlot,
                      chords: ChordHistory,
@@ -579,7 +591,7 @@ impl World {
                 chunked!(
                     self.exec,
                     n,
-                    (self.pairs, self.chords, springs, self.pair_forces),
+                    (self.pairs, chords, springs, self.pair_forces),
                     |base,
                      slots: PairSlot,
                      chords: ChordHistory,
@@ -831,9 +843,10 @@ impl World {
     }
 }
 
-/// Evaluates a chunk of the pairs (`slots`, the first being pair `base`), leaving each
-/// pair's force in `out` and, with `E`, its energy accounting in `energy` (unread
-/// without). Returns the first pair found contained, if any.
+/// Evaluates a chunk of the pairs (`slots`, the first being pair `base`; `chords` their
+/// chord histories, or empty where the scene keeps none), leaving each pair's force in
+/// `out` and, with `E`, its energy accounting in `energy` (unread without). Returns the
+/// first pair found contained, if any.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // reason: the chunk's arrays, one call site
 fn evaluate_chunk<const E: bool, L: PairLaws, R: Rolling>(
@@ -847,10 +860,11 @@ fn evaluate_chunk<const E: bool, L: PairLaws, R: Rolling>(
     model: (L, R),
 ) -> Option<usize> {
     let mut first = None;
-    let pairs = slots.iter_mut().zip(chords).zip(springs).zip(out);
-    for (k, (((slot, history), spring), out)) in pairs.enumerate() {
+    let pairs = slots.iter_mut().zip(springs).zip(out);
+    for (k, ((slot, spring), out)) in pairs.enumerate() {
         let mut unused = PairEnergy::default();
         let e = if E { &mut energy[k] } else { &mut unused };
+        let history = chords.get_mut(k);
         let (inside, force) = pairs::evaluate::<E, L, R>(slot, history, spring, e, cx, model);
         *out = force;
         if inside {

@@ -21,14 +21,12 @@ pub struct Particles {
     pub position: Vec<Vector>,
     /// Orientations [rad], unwrapped.
     pub angle: Vec<Real>,
-    /// Unit body x-axes, `unit(angle)`, kept in step with `angle` for ellipses (a disk's
-    /// stays at its initial value: no contact reads it).
-    pub axis: Vec<Vector>,
-    /// Each grain as the contact kernels take it, kept in step with `position` and
-    /// `axis` (by the drift, `integrate::pass`): the ellipse, or a disk as the circle
-    /// `a = b = r` with axis `+x`. The pair loop reads these in place. Only pairs with
-    /// an ellipse read them, so a disk's is kept in step only if `any_ellipse` (use
-    /// [`Particles::shape`] for a grain's shape).
+    /// In a scene with an ellipse (`any_ellipse`), each grain as the contact kernels
+    /// take it, kept in step with `position` and `angle` (by the drift,
+    /// `integrate::pass`): the ellipse, its body x-axis `unit(angle)`, or a disk as the
+    /// circle `a = b = r` with axis `+x`. The pair loop reads these in place. Only pairs
+    /// with an ellipse read them: a scene without ellipses keeps none (empty; use
+    /// [`Particles::shape`] for a grain's shape, [`Particles::axis`] for its axis).
     pub ellipse: Vec<Ellipse>,
     /// Whether any grain is an ellipse.
     pub any_ellipse: bool,
@@ -75,14 +73,14 @@ impl Particles {
     /// `m (a^2 + b^2) / 4` (a disk: `m r^2 / 2`).
     pub fn from_spec(spec: &SceneSpec) -> Self {
         let n = spec.particles.len();
+        let any_ellipse = (spec.particles.iter()).any(|s| s.shape == ShapeKind::Ellipse);
         let mut p = Particles {
             shape: Vec::with_capacity(n),
             semi_axes: Vec::with_capacity(n),
             position: Vec::with_capacity(n),
             angle: Vec::with_capacity(n),
-            axis: Vec::with_capacity(n),
-            ellipse: Vec::with_capacity(n),
-            any_ellipse: (spec.particles.iter()).any(|s| s.shape == ShapeKind::Ellipse),
+            ellipse: Vec::with_capacity(if any_ellipse { n } else { 0 }),
+            any_ellipse,
             velocity: Vec::with_capacity(n),
             omega: Vec::with_capacity(n),
             acceleration: vec![Vector::zeros(); n],
@@ -109,12 +107,13 @@ impl Particles {
             p.semi_axes.push(s.semi_axes);
             p.position.push(s.position);
             p.angle.push(s.angle);
-            p.axis.push(unit(s.angle));
-            let e1 = match s.shape {
-                ShapeKind::Disk => Vector::new(1.0, 0.0),
-                ShapeKind::Ellipse => unit(s.angle),
-            };
-            p.ellipse.push(Ellipse::new_unchecked(s.position, a, b, e1));
+            if p.any_ellipse {
+                let e1 = match s.shape {
+                    ShapeKind::Disk => Vector::new(1.0, 0.0),
+                    ShapeKind::Ellipse => unit(s.angle),
+                };
+                p.ellipse.push(Ellipse::new_unchecked(s.position, a, b, e1));
+            }
             let inertia = 0.25 * mass * (a * a + b * b);
             p.mass.push(mass);
             p.inertia.push(inertia);
@@ -152,6 +151,16 @@ impl Particles {
     /// Whether there are no particles.
     pub fn is_empty(&self) -> bool {
         self.position.is_empty()
+    }
+
+    /// The unit body x-axis of grain `i`, `unit(angle)` for an ellipse; `+x` for a disk,
+    /// whose contacts and medium never read it.
+    #[inline]
+    pub fn axis(&self, i: usize) -> Vector {
+        match self.shape[i] {
+            ShapeKind::Disk => Vector::new(1.0, 0.0),
+            ShapeKind::Ellipse => self.ellipse[i].axis,
+        }
     }
 
     /// The shape of particle `i` where it is now.

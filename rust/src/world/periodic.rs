@@ -155,12 +155,13 @@ impl World {
                 // the point, and an ellipse pair's chord if the chord method keeps one.
                 let chords = self.contact_method == ContactMethod::Chord;
                 let ellipse = |k: usize| k < p.len() && p.shape[k] == ShapeKind::Ellipse;
-                for (slot, history) in self.pairs.iter_mut().zip(&mut self.chords) {
+                for (q, slot) in self.pairs.iter_mut().enumerate() {
                     let (i, j) = (slot.i as usize, slot.j as usize);
                     let d = seam.wraps[i];
                     if d != 0.0 && slot.touching {
                         slot.point.x -= d;
                         if chords && j < p.len() && (ellipse(i) || ellipse(j)) {
+                            let history = self.chords.get_mut(q).expect("an ellipse pair's");
                             for c in &mut history.chord {
                                 c.x -= d;
                             }
@@ -188,7 +189,7 @@ impl World {
             let (springs, scratch) = (&mut self.rolling_springs, &mut self.rolling_scratch);
             super::pairs::carry(&self.pairs, springs, &self.keys, scratch);
         }
-        super::pairs::merge(&mut self.pairs, &mut self.chords, &self.keys);
+        self.chords.merge(&mut self.pairs, &self.keys);
         for (slot, &image) in self.pairs.iter_mut().zip(&seam.images) {
             slot.image = image;
         }

@@ -55,8 +55,8 @@ pub struct PairContext<'a> {
 
 /// Hands the contact of pair `(i, j)` where the grains are now to `response`, by the
 /// kernel for its kinds ([`pair_contact`]). The grains are read as packed, an ellipse
-/// and a disk's circle in place from `Particles::ellipse` (a disk's entry is kept in
-/// step when the scene has an ellipse, the only case a kernel reads it).
+/// and a disk's circle in place from `Particles::ellipse` (kept only in a scene with an
+/// ellipse, the only case a kernel reads it).
 #[inline(always)]
 fn contact<R: Response>(
     (i, j): (usize, usize),
@@ -72,7 +72,7 @@ fn contact<R: Response>(
     // side whose kind is known only at run time is built in memory and matched there),
     // a disk's circle given only where a kernel reads it.
     let found = if j < n {
-        grains_contact((gi, &e[i]), (&grains[j], &e[j]), method, response)
+        grains_contact((gi, e.get(i)), (&grains[j], e.get(j)), method, response)
     } else {
         let wall = Side::Wall(&walls[j - n]);
         if gi.disk {
@@ -84,32 +84,50 @@ fn contact<R: Response>(
     found.expect("a grain first")
 }
 
-/// The contact of two grains, each packed with its entry in `Particles::ellipse`, by
-/// the kernel for their kinds (see [`contact`]).
+/// The contact of two grains, each packed with its entry in `Particles::ellipse` (none
+/// in a scene without ellipses), by the kernel for their kinds (see [`contact`]).
 #[inline(always)]
 fn grains_contact<R: Response>(
-    (gi, ei): (&Grain, &Ellipse),
-    (gj, ej): (&Grain, &Ellipse),
+    (gi, ei): (&Grain, Option<&Ellipse>),
+    (gj, ej): (&Grain, Option<&Ellipse>),
     method: ContactMethod,
     response: R,
 ) -> Option<R::Out> {
     match (gi.disk, gj.disk) {
         (true, true) => pair_contact(disk(gi, None), disk(gj, None), method, response),
-        (true, false) => pair_contact(disk(gi, Some(ei)), Side::Ellipse(ej), method, response),
-        (false, true) => pair_contact(Side::Ellipse(ei), disk(gj, Some(ej)), method, response),
-        (false, false) => pair_contact(Side::Ellipse(ei), Side::Ellipse(ej), method, response),
+        (true, false) => {
+            let (ei, ej) = (entry(ei), entry(ej));
+            pair_contact(disk(gi, Some(ei)), Side::Ellipse(ej), method, response)
+        }
+        (false, true) => {
+            let (ei, ej) = (entry(ei), entry(ej));
+            pair_contact(Side::Ellipse(ei), disk(gj, Some(ej)), method, response)
+        }
+        (false, false) => {
+            let (ei, ej) = (entry(ei), entry(ej));
+            pair_contact(Side::Ellipse(ei), Side::Ellipse(ej), method, response)
+        }
     }
 }
 
-/// The second grain of a pair across the seam of a periodic box (`PairSlot::image`
-/// not 0), packed and as an ellipse entry, at its image near the first.
+/// A grain's entry in `Particles::ellipse`, which a pair with an ellipse always has.
 #[inline(always)]
-fn image(slot: &PairSlot, p: &Particles, grains: &[Grain]) -> (Grain, Ellipse) {
+fn entry(e: Option<&Ellipse>) -> &Ellipse {
+    e.expect("an ellipse entry: the scene has an ellipse")
+}
+
+/// The second grain of a pair across the seam of a periodic box (`PairSlot::image`
+/// not 0), packed and as an ellipse entry (if the scene keeps them), at its image near
+/// the first.
+#[inline(always)]
+fn image(slot: &PairSlot, p: &Particles, grains: &[Grain]) -> (Grain, Option<Ellipse>) {
     let j = slot.j as usize;
     let shift = slot.image as Real * p.period;
-    let (mut g, mut e) = (grains[j], p.ellipse[j]);
+    let (mut g, mut e) = (grains[j], p.ellipse.get(j).copied());
     g.position.x += shift;
-    e.center.x += shift;
+    if let Some(e) = &mut e {
+        e.center.x += shift;
+    }
     (g, e)
 }
 
@@ -123,16 +141,23 @@ fn disk<'a>(g: &Grain, circle: Option<&'a Ellipse>) -> Side<'a> {
 /// The warm start of an ellipse pair that touched at the last evaluation: its chord
 /// (chord method) or its normal (Perram–Wertheim).
 #[inline(always)]
-fn warm<'a>(slot: &PairSlot, history: &'a ChordHistory) -> Option<Warm<'a>> {
-    slot.touching.then_some(Warm {
-        chord: &history.chord,
+fn warm<'a>(slot: &PairSlot, history: Option<&'a ChordHistory>) -> Option<Warm<'a>> {
+    slot.touching.then(|| Warm {
+        chord: &stored(history).chord,
         normal: slot.normal,
     })
 }
 
+/// A pair's chord history, which a pair with an ellipse always has (`Chords`).
+#[inline(always)]
+fn stored<H>(history: Option<H>) -> H {
+    history.expect("a chord history: the scene has an ellipse")
+}
+
 /// The contact of a pair with an ellipse, its chord-method history kept in `history`.
 #[inline(always)]
-fn keep(history: &mut ChordHistory, proximity: Proximity<AnyContact>) -> Proximity {
+fn keep(history: Option<&mut ChordHistory>, proximity: Proximity<AnyContact>) -> Proximity {
+    let history = stored(history);
     proximity.map(|c| {
         if let Some(chord) = c.chord {
             history.chord = chord;
@@ -143,14 +168,14 @@ fn keep(history: &mut ChordHistory, proximity: Proximity<AnyContact>) -> Proximi
 }
 
 /// The response of [`geometry`]: the contact, an ellipse pair's history kept.
-struct Geometry<'a>(&'a PairSlot, &'a mut ChordHistory);
+struct Geometry<'a>(&'a PairSlot, Option<&'a mut ChordHistory>);
 
 impl Response for Geometry<'_> {
     type Out = Proximity;
 
     #[inline(always)]
     fn warm(&self) -> Option<Warm<'_>> {
-        warm(self.0, self.1)
+        warm(self.0, self.1.as_deref())
     }
 
     #[inline(always)]
@@ -170,11 +195,12 @@ impl Response for Geometry<'_> {
 }
 
 /// The geometry of a pair where the grains are now (see [`contact`]); an ellipse pair
-/// keeps the chord method's result in `history`.
+/// keeps the chord method's result in `history` (`None` where the scene keeps no
+/// chords, `Chords`).
 #[inline(always)]
 pub fn geometry(
     slot: &PairSlot,
-    history: &mut ChordHistory,
+    history: Option<&mut ChordHistory>,
     p: &Particles,
     grains: &[Grain],
     walls: &[Wall],
@@ -183,8 +209,8 @@ pub fn geometry(
     let pair = (slot.i as usize, slot.j as usize);
     if slot.image != 0 {
         let (gj, ej) = image(slot, p, grains);
-        let gi = (&grains[pair.0], &p.ellipse[pair.0]);
-        let found = grains_contact(gi, (&gj, &ej), method, Geometry(slot, history));
+        let gi = (&grains[pair.0], p.ellipse.get(pair.0));
+        let found = grains_contact(gi, (&gj, ej.as_ref()), method, Geometry(slot, history));
         return found.expect("a grain first");
     }
     contact(pair, p, grains, walls, method, Geometry(slot, history))
@@ -221,7 +247,7 @@ pub fn geometry(
 #[inline(always)]
 pub fn evaluate<const E: bool, L: PairLaws, R: Rolling>(
     slot: &mut PairSlot,
-    history: &mut ChordHistory,
+    history: Option<&mut ChordHistory>,
     spring: &mut R::Spring,
     energy: &mut PairEnergy,
     cx: &PairContext,
@@ -258,7 +284,7 @@ pub fn evaluate<const E: bool, L: PairLaws, R: Rolling>(
 #[inline(never)]
 fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
     slot: &mut PairSlot,
-    history: &mut ChordHistory,
+    history: Option<&mut ChordHistory>,
     spring: &mut R::Spring,
     energy: &mut PairEnergy,
     cx: &PairContext,
@@ -267,7 +293,7 @@ fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
     let i = slot.i as usize;
     let (gj, ej) = image(slot, cx.particles, cx.grains);
     let gi = &cx.grains[i];
-    let ei = &cx.particles.ellipse[i];
+    let ei = cx.particles.ellipse.get(i);
     let response = Evaluation::<E, L, R> {
         slot,
         history,
@@ -280,7 +306,7 @@ fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
         wall: usize::MAX,
         cx,
     };
-    let found = grains_contact((gi, ei), (&gj, &ej), cx.method, response);
+    let found = grains_contact((gi, ei), (&gj, ej.as_ref()), cx.method, response);
     found.expect("a grain first")
 }
 
@@ -288,7 +314,8 @@ fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
 /// pair and side.
 struct Evaluation<'a, 'c, const E: bool, L: PairLaws, R: Rolling> {
     slot: &'a mut PairSlot,
-    history: &'a mut ChordHistory,
+    /// The pair's chord history (`None` where the scene keeps none).
+    history: Option<&'a mut ChordHistory>,
     /// The pair's energy accounting (read and written only with `E`).
     energy: &'a mut PairEnergy,
     spring: &'a mut R::Spring,
@@ -353,7 +380,7 @@ impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, 
 
     #[inline(always)]
     fn warm(&self) -> Option<Warm<'_>> {
-        warm(self.slot, self.history)
+        warm(self.slot, self.history.as_deref())
     }
 
     #[inline(always)]
@@ -368,9 +395,9 @@ impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, 
     }
 
     #[inline(always)]
-    fn ellipse(self, proximity: Proximity<AnyContact>) -> Self::Out {
+    fn ellipse(mut self, proximity: Proximity<AnyContact>) -> Self::Out {
         let wall = self.wall_velocity();
-        let proximity = keep(self.history, proximity);
+        let proximity = keep(self.history.as_deref_mut(), proximity);
         self.respond(proximity, None, wall)
     }
 }
@@ -378,7 +405,8 @@ impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, 
 /// Evaluates every pair in order (`evaluate`) and sums the forces and torques onto
 /// the grains, each pair's added as soon as it is computed: the serial step's one pass
 /// over the pairs, the same terms in the same order as [`Incidence::sum`] gathers them.
-/// Returns the first pair found contained, if any. `springs` are the pairs' rolling
+/// Returns the first pair found contained, if any. `chords` are the pairs' chord
+/// histories (one per pair, or none: `Chords::stored_mut`), `springs` their rolling
 /// springs for `rolling` (see [`evaluate`]). With `E`, each pair's energy accounting is
 /// in `energy` (one per pair; unread without `E`).
 #[allow(clippy::too_many_arguments)] // reason: the pair arrays and the grains' sums, one call site
@@ -398,10 +426,11 @@ pub fn evaluate_all<const E: bool, L: PairLaws, R: Rolling>(
     force.fill(Vector::zeros());
     torque.fill(0.0);
     let mut first = None;
-    let pairs = slots.iter_mut().zip(chords).zip(springs);
-    for (q, ((slot, history), spring)) in pairs.enumerate() {
+    let pairs = slots.iter_mut().zip(springs);
+    for (q, (slot, spring)) in pairs.enumerate() {
         let mut unused = PairEnergy::default();
         let energy = if E { &mut energy[q] } else { &mut unused };
+        let history = chords.get_mut(q);
         let (inside, f) = evaluate::<E, L, R>(slot, history, spring, energy, cx, model);
         if inside {
             contained(&mut first, q);

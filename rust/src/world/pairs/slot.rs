@@ -1,11 +1,14 @@
 //! The pair slots: one per candidate pair, holding the contact history (the tangential
 //! spring, last step's normal and point) and this step's force, and their merge when the
 //! candidate list is rebuilt. The chord of an ellipse pair, which only ellipse pairs
-//! read, lives in a parallel array ([`ChordHistory`]) so that the slots of a disk pile
-//! stay small (the step streams over them: at 50,000 grains they no longer fit in
-//! cache).
+//! read, lives in a parallel array ([`Chords`]) so that the slots of a disk pile stay
+//! small (the step streams over them: at 50,000 grains they no longer fit in cache),
+//! kept only in a scene with an ellipse.
 
 use crate::math::{perp, Real, Vector};
+use std::iter::{repeat, Chain, Repeat, Take};
+use std::ops::Index;
+use std::slice;
 
 /// One candidate pair `(i, j)`, `i < j`; `j >= n` is wall `j - n`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,6 +42,91 @@ pub struct ChordHistory {
     /// Whether the chord method found four boundary crossings at the last evaluation
     /// (an overlap far beyond a sane time step; the documented fallback chord is used).
     pub four_crossings: bool,
+}
+
+/// The chord history of each pair of `World::pairs`, stored only in a scene with an
+/// ellipse (40 bytes a pair that a disk pair never reads or writes): without, every pair
+/// reads the empty history (`ChordHistory::default()`, what a disk pair's always is).
+#[derive(Debug, Clone, Default)]
+pub struct Chords {
+    /// One per pair if `kept`, else empty.
+    stored: Vec<ChordHistory>,
+    /// Whether the histories are stored.
+    kept: bool,
+    /// The number of pairs.
+    pairs: usize,
+    /// The empty history every pair reads when none is stored.
+    none: ChordHistory,
+}
+
+impl Chords {
+    /// No pairs yet; their histories stored if `kept` (a scene with an ellipse).
+    pub fn new(kept: bool) -> Self {
+        Chords {
+            kept,
+            ..Chords::default()
+        }
+    }
+
+    /// The number of pairs.
+    pub fn len(&self) -> usize {
+        self.pairs
+    }
+
+    /// Whether there are no pairs.
+    pub fn is_empty(&self) -> bool {
+        self.pairs == 0
+    }
+
+    /// Pair `q`'s history to write, `None` if none is stored.
+    #[inline(always)]
+    pub fn get_mut(&mut self, q: usize) -> Option<&mut ChordHistory> {
+        self.stored.get_mut(q)
+    }
+
+    /// The stored histories, one per pair, or empty if none is stored (for the pair
+    /// loop's chunks, `parallel::chunked!`).
+    pub fn stored_mut(&mut self) -> &mut [ChordHistory] {
+        &mut self.stored
+    }
+
+    /// [`merge`] of the `slots` and these histories for the sorted `keys` (the slots
+    /// alone if none are stored).
+    pub fn merge(&mut self, slots: &mut Vec<PairSlot>, keys: &[(u32, u32)]) {
+        self.pairs = keys.len();
+        if self.kept {
+            merge(slots, &mut self.stored, keys);
+        } else {
+            // A vector of `()` is not allocated.
+            merge(slots, &mut vec![(); slots.len()], keys);
+        }
+    }
+
+    /// Every pair's history, in pair order.
+    pub fn iter(&self) -> <&Chords as IntoIterator>::IntoIter {
+        self.into_iter()
+    }
+}
+
+impl Index<usize> for Chords {
+    type Output = ChordHistory;
+
+    fn index(&self, q: usize) -> &ChordHistory {
+        assert!(q < self.pairs, "pair {q} of {}", self.pairs);
+        self.stored.get(q).unwrap_or(&self.none)
+    }
+}
+
+impl<'a> IntoIterator for &'a Chords {
+    type Item = &'a ChordHistory;
+    type IntoIter = Take<Chain<slice::Iter<'a, ChordHistory>, Repeat<&'a ChordHistory>>>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        self.stored
+            .iter()
+            .chain(repeat(&self.none))
+            .take(self.pairs)
+    }
 }
 
 impl PairSlot {
@@ -76,14 +164,19 @@ impl PairSlot {
     }
 }
 
-/// Rebuilds `slots` and their `chords` for the sorted `keys`, carrying each surviving
-/// pair's history over (a merge of two sorted lists; no hashing, so the order is
-/// fixed). In place, without a second copy of the slots: a forward pass packs the
-/// surviving slots to the front (each moves down or stays), then a backward pass spreads
-/// them to their new places, the new pairs in between (each survivor moves up or stays:
-/// its new index counts the survivors and new pairs before it, at least its packed
-/// index), so neither pass overwrites a slot it has yet to read.
-pub fn merge(slots: &mut Vec<PairSlot>, chords: &mut Vec<ChordHistory>, keys: &[(u32, u32)]) {
+/// Rebuilds `slots` and the array `chords` alongside them (the chord histories, or
+/// `()`s where none are stored) for the sorted `keys`, carrying each surviving pair's
+/// history over (a merge of two sorted lists; no hashing, so the order is fixed). In
+/// place, without a second copy of the slots: a forward pass packs the surviving slots
+/// to the front (each moves down or stays), then a backward pass spreads them to their
+/// new places, the new pairs in between (each survivor moves up or stays: its new index
+/// counts the survivors and new pairs before it, at least its packed index), so neither
+/// pass overwrites a slot it has yet to read.
+pub fn merge<C: Copy + Default>(
+    slots: &mut Vec<PairSlot>,
+    chords: &mut Vec<C>,
+    keys: &[(u32, u32)],
+) {
     let mut kept = 0;
     let mut q = 0;
     for old in 0..slots.len() {
@@ -103,7 +196,7 @@ pub fn merge(slots: &mut Vec<PairSlot>, chords: &mut Vec<ChordHistory>, keys: &[
     chords.reserve_exact(grow);
     // (The survivors, at most `keys.len()`, are at the front: a shorter list cuts none.)
     slots.resize(keys.len(), PairSlot::new(0, 0));
-    chords.resize(keys.len(), ChordHistory::default());
+    chords.resize(keys.len(), C::default());
     for q in (0..keys.len()).rev() {
         let (i, j) = keys[q];
         if kept > 0 && slots[kept - 1].key() == (i, j) {
@@ -112,7 +205,7 @@ pub fn merge(slots: &mut Vec<PairSlot>, chords: &mut Vec<ChordHistory>, keys: &[
             chords[q] = chords[kept];
         } else {
             slots[q] = PairSlot::new(i, j);
-            chords[q] = ChordHistory::default();
+            chords[q] = C::default();
         }
     }
 }
