@@ -149,9 +149,7 @@ impl Executor {
 /// results with `reduce` in chunk order. In parallel on the executor's pool (see
 /// [`Executor::chunk`]), else one call on the whole slices. The body must treat each
 /// element on its own (and `reduce` be associative), so that the result is the same
-/// however the slices are cut. A slice after the first may be empty (an array the scene
-/// does not keep, as `Particles::ellipse` in a scene without ellipses): its chunks are
-/// then all empty ([`chunks_of`]).
+/// however the slices are cut.
 macro_rules! chunked {
     ($exec:expr, $grains:expr, ($($s:expr),+ $(,)?), |$base:ident, $($c:ident: $t:ty),+| $body:expr, $reduce:expr) => {{
         let body = |$base: usize, $($c: &mut [$t]),+| $body;
@@ -163,7 +161,7 @@ macro_rules! chunked {
                 use rayon::prelude::*;
                 let pool = $exec.pool($grains).expect("a chunk size implies a pool");
                 pool.install(|| {
-                    ($($crate::parallel::chunks_of($c, len, size),)+)
+                    ($($c.par_chunks_mut(size),)+)
                         .into_par_iter()
                         .enumerate()
                         .map(|(k, ($($c,)+))| body(k * size, $($c),+))
@@ -174,25 +172,6 @@ macro_rules! chunked {
             _ => body(0, $($c),+),
         }
     }};
-}
-
-/// `s` cut into the chunks of `size` elements of a loop over `len` (a helper of
-/// `chunked!`): `s`'s own chunks, or as many empty slices if `s` is empty.
-#[cfg(feature = "parallel")]
-pub fn chunks_of<T: Send>(
-    s: &mut [T],
-    len: usize,
-    size: usize,
-) -> impl rayon::iter::IndexedParallelIterator<Item = &mut [T]> {
-    use rayon::iter::Either;
-    use rayon::prelude::*;
-    debug_assert!(s.is_empty() || s.len() == len, "{} of {len}", s.len());
-    if s.is_empty() {
-        let empty = (0..len.div_ceil(size)).into_par_iter();
-        Either::Right(empty.map(|_| <&mut [T]>::default()))
-    } else {
-        Either::Left(s.par_chunks_mut(size))
-    }
 }
 
 /// The length of the first of a list of slices (a helper of `chunked!`).

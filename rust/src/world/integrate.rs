@@ -171,59 +171,89 @@ pub fn pass(
     let (inverse_mass, inverse_inertia) = (&p.inverse_mass, &p.inverse_inertia);
     let (shape, bonded) = (&p.shape, &p.bonded);
     let ellipses = p.any_ellipse;
-    chunked!(
-        exec,
-        n,
-        (
-            p.acceleration,
-            p.angular_acceleration,
-            p.velocity,
-            p.omega,
-            p.position,
-            p.angle,
-            p.ellipse,
-            grains
-        ),
-        |base,
-         acceleration: Vector,
-         angular_acceleration: Real,
-         velocity: Vector,
-         omega: Real,
-         position: Vector,
-         angle: Real,
-         ellipse: Ellipse,
-         grains: Grain| {
-            let len = velocity.len();
-            let mut chunk = GrainChunk {
-                acceleration: &mut acceleration[..len],
-                angular_acceleration: &mut angular_acceleration[..len],
-                velocity,
-                omega: &mut omega[..len],
-                position: &mut position[..len],
-                angle: &mut angle[..len],
-                ellipse,
-                grains: &mut grains[..len],
-                inverse_mass: part(inverse_mass, base, len),
-                inverse_inertia: part(inverse_inertia, base, len),
-                shape: part(shape, base, len),
-                bonded: part(bonded, base, len),
-                ellipses,
-                base,
-            };
-            let drift = drift.map(|d| (d.dt, part(d.since, base, len), d.limit));
-            let sums = (part(force, base, len), part(torque, base, len));
-            // One loop for each medium, compiled with the medium known.
-            let (not_finite, moved) = match liquid {
-                None => {
-                    let field = kick.map_or(Vector::zeros(), |k| k.field);
-                    chunk.sweep(kick, sums, drift, Dry(field))
-                }
-                Some(liquid) => chunk.sweep(kick, sums, drift, liquid),
-            };
-            (not_finite.map(|k| base + k), moved)
-        },
-        |(a, m): (Option<usize>, bool), (b, o)| (a.or(b), m | o)
-    )
+    let body = |base: usize,
+                acceleration: &mut [Vector],
+                angular_acceleration: &mut [Real],
+                velocity: &mut [Vector],
+                omega: &mut [Real],
+                position: &mut [Vector],
+                angle: &mut [Real],
+                ellipse: &mut [Ellipse],
+                grains: &mut [Grain]| {
+        let len = velocity.len();
+        let mut chunk = GrainChunk {
+            acceleration: &mut acceleration[..len],
+            angular_acceleration: &mut angular_acceleration[..len],
+            velocity,
+            omega: &mut omega[..len],
+            position: &mut position[..len],
+            angle: &mut angle[..len],
+            ellipse,
+            grains: &mut grains[..len],
+            inverse_mass: part(inverse_mass, base, len),
+            inverse_inertia: part(inverse_inertia, base, len),
+            shape: part(shape, base, len),
+            bonded: part(bonded, base, len),
+            ellipses,
+            base,
+        };
+        let drift = drift.map(|d| (d.dt, part(d.since, base, len), d.limit));
+        let sums = (part(force, base, len), part(torque, base, len));
+        // One loop for each medium, compiled with the medium known.
+        let (not_finite, moved) = match liquid {
+            None => {
+                let field = kick.map_or(Vector::zeros(), |k| k.field);
+                chunk.sweep(kick, sums, drift, Dry(field))
+            }
+            Some(liquid) => chunk.sweep(kick, sums, drift, liquid),
+        };
+        (not_finite.map(|k| base + k), moved)
+    };
+    // A scene without ellipses keeps no `Particles::ellipse` to cut into chunks.
+    if ellipses {
+        chunked!(
+            exec,
+            n,
+            (
+                p.acceleration,
+                p.angular_acceleration,
+                p.velocity,
+                p.omega,
+                p.position,
+                p.angle,
+                p.ellipse,
+                grains
+            ),
+            |base,
+             a: Vector,
+             al: Real,
+             v: Vector,
+             w: Real,
+             x: Vector,
+             th: Real,
+             e: Ellipse,
+             g: Grain| body(base, a, al, v, w, x, th, e, g),
+            |(a, m): (Option<usize>, bool), (b, o)| (a.or(b), m | o)
+        )
+    } else {
+        chunked!(
+            exec,
+            n,
+            (
+                p.acceleration,
+                p.angular_acceleration,
+                p.velocity,
+                p.omega,
+                p.position,
+                p.angle,
+                grains
+            ),
+            |base, a: Vector, al: Real, v: Vector, w: Real, x: Vector, th: Real, g: Grain| {
+                body(base, a, al, v, w, x, th, &mut [], g)
+            },
+            |(a, m): (Option<usize>, bool), (b, o)| (a.or(b), m | o)
+        )
+    }
 }
 
 /// The arrays of a chunk of grains that [`pass`] reads and writes, all of one length.

@@ -24,7 +24,7 @@ use fluid::Fluid;
 use integrate::Forces;
 use pairs::{split_mobility, Dashpot, Implicit};
 use pairs::{
-    ChordHistory, Chords, Epsd, Grain, GrainArrays, Hertz, Incidence, Linear, NoRolling,
+    Chords, ChordsMut, Epsd, Grain, GrainArrays, Hertz, History, Incidence, Linear, NoRolling,
     PairContext, PairForce, PairLaws, PairSlot, Rolling,
 };
 use particles::Particles;
@@ -551,65 +551,29 @@ impl World {
             advance,
             drives: self.drives.as_ref().map(|d| &d.drive[..]),
         };
-        let contained = if !gathers {
-            // Serially each pair's force is added as soon as it is computed (one pass
-            // over the pairs), the same terms in the same order as `Forces::Gather`.
-            pairs::evaluate_all::<E, L, R>(
-                &mut self.pairs,
-                self.chords.stored_mut(),
-                springs,
-                &mut energy,
-                &cx,
-                model,
-                &mut force,
-                &mut torque,
-            )
-        } else {
+        if gathers {
             if self.incidence.is_stale() {
                 self.incidence.build(&self.pairs, n);
             }
             self.pair_forces
                 .resize(self.pairs.len(), PairForce::default());
-            // Empty where the scene keeps no chords: each chunk's is then empty.
-            let chords = self.chords.stored_mut();
-            if E {
-                chunked!(
-                    self.exec,
-                    n,
-                    (self.pairs, chords, springs, self.pair_forces, energy),
-                    |base,
-                     slots: PairSlot,
-                     chords: ChordHistory,
-                     springs: R::Spring,
-                     out: PairForce,
-                     e: PairEnergy| {
-                        evaluate_chunk::<E, L, R>(base, slots, chords, springs, out, e, &cx, model)
-                    },
-                    |a: Option<usize>, b| a.or(b)
-                )
-            } else {
-                chunked!(
-                    self.exec,
-                    n,
-                    (self.pairs, chords, springs, self.pair_forces),
-                    |base,
-                     slots: PairSlot,
-                     chords: ChordHistory,
-                     springs: R::Spring,
-                     out: PairForce| {
-                        evaluate_chunk::<E, L, R>(
-                            base,
-                            slots,
-                            chords,
-                            springs,
-                            out,
-                            &mut [],
-                            &cx,
-                            model,
-                        )
-                    },
-                    |a: Option<usize>, b| a.or(b)
-                )
+        }
+        let arrays = PairArrays {
+            slots: &mut self.pairs,
+            springs,
+            out: &mut self.pair_forces,
+            energy: &mut energy,
+            force: &mut force,
+            torque: &mut torque,
+        };
+        // The loop compiled for the histories the scene keeps: a scene of disks keeps
+        // none, and its loop tests no grain's kind (`pairs::History`).
+        let contained = match self.chords.arrays_mut() {
+            ChordsMut::Kept(chords) => {
+                evaluate_pairs::<E, _, L, R>(&self.exec, gathers, chords, arrays, &cx, model)
+            }
+            ChordsMut::Absent(chords) => {
+                evaluate_pairs::<E, _, L, R>(&self.exec, gathers, chords, arrays, &cx, model)
             }
         };
         if let Some(ledger) = &mut self.energy {
@@ -843,16 +807,76 @@ impl World {
     }
 }
 
+/// The pairs' arrays the pair loop writes: their slots, rolling springs and (when the
+/// forces are gathered) forces, their energy accounting (read only with `E`), and the
+/// grains' sums (when the forces are not gathered).
+struct PairArrays<'a, S> {
+    slots: &'a mut [PairSlot],
+    springs: &'a mut [S],
+    out: &'a mut [PairForce],
+    energy: &'a mut [PairEnergy],
+    force: &'a mut [Vector],
+    torque: &'a mut [Real],
+}
+
+/// Evaluates every pair with its chord history in `chords` (one per pair): serially
+/// each pair's force added to the grains as soon as it is computed (one pass over the
+/// pairs), or, if the forces are `gathered`, on the executor's threads, each pair's
+/// force left in `out` (the same terms in the same order, `Forces::Gather`). Returns
+/// the first pair found contained, if any.
+fn evaluate_pairs<const E: bool, H: History, L: PairLaws, R: Rolling>(
+    exec: &Executor,
+    gathered: bool,
+    chords: &mut [H],
+    a: PairArrays<'_, R::Spring>,
+    cx: &PairContext,
+    model: (L, R),
+) -> Option<usize> {
+    let n = cx.particles.len();
+    let springs = a.springs;
+    if !gathered {
+        return pairs::evaluate_all::<E, H, L, R>(
+            a.slots, chords, springs, a.energy, cx, model, a.force, a.torque,
+        );
+    }
+    if E {
+        chunked!(
+            exec,
+            n,
+            (a.slots, chords, springs, a.out, a.energy),
+            |base,
+             slots: PairSlot,
+             chords: H,
+             springs: R::Spring,
+             out: PairForce,
+             e: PairEnergy| {
+                evaluate_chunk::<E, H, L, R>(base, slots, chords, springs, out, e, cx, model)
+            },
+            |a: Option<usize>, b| a.or(b)
+        )
+    } else {
+        chunked!(
+            exec,
+            n,
+            (a.slots, chords, springs, a.out),
+            |base, slots: PairSlot, chords: H, springs: R::Spring, out: PairForce| {
+                evaluate_chunk::<E, H, L, R>(base, slots, chords, springs, out, &mut [], cx, model)
+            },
+            |a: Option<usize>, b| a.or(b)
+        )
+    }
+}
+
 /// Evaluates a chunk of the pairs (`slots`, the first being pair `base`; `chords` their
-/// chord histories, or empty where the scene keeps none), leaving each pair's force in
-/// `out` and, with `E`, its energy accounting in `energy` (unread without). Returns the
-/// first pair found contained, if any.
+/// chord histories), leaving each pair's force in `out` and, with `E`, its energy
+/// accounting in `energy` (unread without). Returns the first pair found contained, if
+/// any.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // reason: the chunk's arrays, one call site
-fn evaluate_chunk<const E: bool, L: PairLaws, R: Rolling>(
+fn evaluate_chunk<const E: bool, H: History, L: PairLaws, R: Rolling>(
     base: usize,
     slots: &mut [PairSlot],
-    chords: &mut [ChordHistory],
+    chords: &mut [H],
     springs: &mut [R::Spring],
     out: &mut [PairForce],
     energy: &mut [PairEnergy],
@@ -860,12 +884,11 @@ fn evaluate_chunk<const E: bool, L: PairLaws, R: Rolling>(
     model: (L, R),
 ) -> Option<usize> {
     let mut first = None;
-    let pairs = slots.iter_mut().zip(springs).zip(out);
-    for (k, ((slot, spring), out)) in pairs.enumerate() {
+    let pairs = slots.iter_mut().zip(chords).zip(springs).zip(out);
+    for (k, (((slot, history), spring), out)) in pairs.enumerate() {
         let mut unused = PairEnergy::default();
         let e = if E { &mut energy[k] } else { &mut unused };
-        let history = chords.get_mut(k);
-        let (inside, force) = pairs::evaluate::<E, L, R>(slot, history, spring, e, cx, model);
+        let (inside, force) = pairs::evaluate::<E, H, L, R>(slot, history, spring, e, cx, model);
         *out = force;
         if inside {
             pairs::contained(&mut first, base + k);

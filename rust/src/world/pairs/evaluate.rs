@@ -4,7 +4,7 @@
 use super::dashpot::DashpotInput;
 use super::laws::PairLaws;
 use super::rolling::{Rolling, RollingInput};
-use super::{ChordHistory, Grain, PairSlot};
+use super::{ChordHistory, Grain, History, PairSlot};
 use crate::contact::{
     pair_contact, AnyContact, Contact, ContactMethod, DiskLevers, Proximity, Response, Side, Warm,
 };
@@ -56,9 +56,12 @@ pub struct PairContext<'a> {
 /// Hands the contact of pair `(i, j)` where the grains are now to `response`, by the
 /// kernel for its kinds ([`pair_contact`]). The grains are read as packed, an ellipse
 /// and a disk's circle in place from `Particles::ellipse` (kept only in a scene with an
-/// ellipse, the only case a kernel reads it).
+/// ellipse, the only case a kernel reads it): `ellipses` is whether the scene has an
+/// ellipse (`Particles::any_ellipse`); without, no grain's kind is tested: each is a
+/// disk.
 #[inline(always)]
 fn contact<R: Response>(
+    ellipses: bool,
     (i, j): (usize, usize),
     p: &Particles,
     grains: &[Grain],
@@ -72,10 +75,13 @@ fn contact<R: Response>(
     // side whose kind is known only at run time is built in memory and matched there),
     // a disk's circle given only where a kernel reads it.
     let found = if j < n {
-        grains_contact((gi, e.get(i)), (&grains[j], e.get(j)), method, response)
+        // Every grain has an entry where the scene has an ellipse.
+        let entry = |k: usize| ellipses.then(|| &e[k]);
+        let (gi, gj) = ((gi, entry(i)), (&grains[j], entry(j)));
+        grains_contact(ellipses, gi, gj, method, response)
     } else {
         let wall = Side::Wall(&walls[j - n]);
-        if gi.disk {
+        if !ellipses || gi.disk {
             pair_contact(disk(gi, None), wall, method, response)
         } else {
             pair_contact(Side::Ellipse(&e[i]), wall, method, response)
@@ -85,14 +91,19 @@ fn contact<R: Response>(
 }
 
 /// The contact of two grains, each packed with its entry in `Particles::ellipse` (none
-/// in a scene without ellipses), by the kernel for their kinds (see [`contact`]).
+/// in a scene without ellipses), by the kernel for their kinds (see [`contact`]; two
+/// disks without `ellipses`).
 #[inline(always)]
 fn grains_contact<R: Response>(
+    ellipses: bool,
     (gi, ei): (&Grain, Option<&Ellipse>),
     (gj, ej): (&Grain, Option<&Ellipse>),
     method: ContactMethod,
     response: R,
 ) -> Option<R::Out> {
+    if !ellipses {
+        return pair_contact(disk(gi, None), disk(gj, None), method, response);
+    }
     match (gi.disk, gj.disk) {
         (true, true) => pair_contact(disk(gi, None), disk(gj, None), method, response),
         (true, false) => {
@@ -150,7 +161,7 @@ fn warm<'a>(slot: &PairSlot, history: Option<&'a ChordHistory>) -> Option<Warm<'
 
 /// A pair's chord history, which a pair with an ellipse always has (`Chords`).
 #[inline(always)]
-fn stored<H>(history: Option<H>) -> H {
+fn stored<T>(history: Option<T>) -> T {
     history.expect("a chord history: the scene has an ellipse")
 }
 
@@ -210,10 +221,19 @@ pub fn geometry(
     if slot.image != 0 {
         let (gj, ej) = image(slot, p, grains);
         let gi = (&grains[pair.0], p.ellipse.get(pair.0));
-        let found = grains_contact(gi, (&gj, ej.as_ref()), method, Geometry(slot, history));
+        let (ellipses, response) = (p.any_ellipse, Geometry(slot, history));
+        let found = grains_contact(ellipses, gi, (&gj, ej.as_ref()), method, response);
         return found.expect("a grain first");
     }
-    contact(pair, p, grains, walls, method, Geometry(slot, history))
+    contact(
+        p.any_ellipse,
+        pair,
+        p,
+        grains,
+        walls,
+        method,
+        Geometry(slot, history),
+    )
 }
 
 /// Evaluates the pair at the end of a step: contact geometry at the new positions,
@@ -237,7 +257,9 @@ pub fn geometry(
 ///
 /// The dispatcher hands each kind of pair to its own call of [`respond`]
 /// ([`Evaluation`]), so that each is compiled with its side and its geometry known (a
-/// disk pair then tests nothing past the two disk flags). `rolling` adds the rolling
+/// disk pair then tests nothing past the two disk flags). `history` is the pair's chord
+/// history ([`History`]): with [`super::NoChord`], a scene of disks, the dispatcher is
+/// compiled for disks alone and tests no flag. `rolling` adds the rolling
 /// resistance's torques with the pair's rolling `spring` (`NoRolling`: none); `laws`
 /// gives the pair's law at its contact (`Linear`: `cx.laws`).
 ///
@@ -245,19 +267,19 @@ pub fn geometry(
 /// the evaluation is compiled with and without it, and without it `energy` is not
 /// touched and the step does no extra work.
 #[inline(always)]
-pub fn evaluate<const E: bool, L: PairLaws, R: Rolling>(
+pub fn evaluate<const E: bool, H: History, L: PairLaws, R: Rolling>(
     slot: &mut PairSlot,
-    history: Option<&mut ChordHistory>,
+    history: &mut H,
     spring: &mut R::Spring,
     energy: &mut PairEnergy,
     cx: &PairContext,
     (laws, rolling): (L, R),
 ) -> (bool, PairForce) {
     if slot.image != 0 {
-        return evaluate_image::<E, L, R>(slot, history, spring, energy, cx, (laws, rolling));
+        return evaluate_image::<E, H, L, R>(slot, history, spring, energy, cx, (laws, rolling));
     }
     let (i, j, n) = (slot.i as usize, slot.j as usize, cx.particles.len());
-    let response = Evaluation::<E, L, R> {
+    let response = Evaluation::<E, H, L, R> {
         slot,
         history,
         energy,
@@ -270,6 +292,7 @@ pub fn evaluate<const E: bool, L: PairLaws, R: Rolling>(
         cx,
     };
     contact(
+        H::ELLIPSES,
         (i, j),
         cx.particles,
         cx.grains,
@@ -282,9 +305,9 @@ pub fn evaluate<const E: bool, L: PairLaws, R: Rolling>(
 /// [`evaluate`] of a pair across the seam of a periodic box, its second grain at its
 /// image near the first: the contact point, lever arms and history all near `i`.
 #[inline(never)]
-fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
+fn evaluate_image<const E: bool, H: History, L: PairLaws, R: Rolling>(
     slot: &mut PairSlot,
-    history: Option<&mut ChordHistory>,
+    history: &mut H,
     spring: &mut R::Spring,
     energy: &mut PairEnergy,
     cx: &PairContext,
@@ -294,7 +317,7 @@ fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
     let (gj, ej) = image(slot, cx.particles, cx.grains);
     let gi = &cx.grains[i];
     let ei = cx.particles.ellipse.get(i);
-    let response = Evaluation::<E, L, R> {
+    let response = Evaluation::<E, H, L, R> {
         slot,
         history,
         energy,
@@ -306,16 +329,17 @@ fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
         wall: usize::MAX,
         cx,
     };
-    let found = grains_contact((gi, ei), (&gj, ej.as_ref()), cx.method, response);
+    let gj = (&gj, ej.as_ref());
+    let found = grains_contact(H::ELLIPSES, (gi, ei), gj, cx.method, response);
     found.expect("a grain first")
 }
 
 /// The response of [`evaluate`]: the law's ([`respond`]), written out for each kind of
 /// pair and side.
-struct Evaluation<'a, 'c, const E: bool, L: PairLaws, R: Rolling> {
+struct Evaluation<'a, 'c, const E: bool, H: History, L: PairLaws, R: Rolling> {
     slot: &'a mut PairSlot,
-    /// The pair's chord history (`None` where the scene keeps none).
-    history: Option<&'a mut ChordHistory>,
+    /// The pair's chord history (none stored in a scene without ellipses).
+    history: &'a mut H,
     /// The pair's energy accounting (read and written only with `E`).
     energy: &'a mut PairEnergy,
     spring: &'a mut R::Spring,
@@ -330,7 +354,7 @@ struct Evaluation<'a, 'c, const E: bool, L: PairLaws, R: Rolling> {
     cx: &'a PairContext<'c>,
 }
 
-impl<const E: bool, L: PairLaws, R: Rolling> Evaluation<'_, '_, E, L, R> {
+impl<const E: bool, H: History, L: PairLaws, R: Rolling> Evaluation<'_, '_, E, H, L, R> {
     /// The second side's material.
     #[inline(always)]
     fn m_j(&self) -> u32 {
@@ -375,12 +399,14 @@ impl<const E: bool, L: PairLaws, R: Rolling> Evaluation<'_, '_, E, L, R> {
     }
 }
 
-impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, L, R> {
+impl<const E: bool, H: History, L: PairLaws, R: Rolling> Response
+    for Evaluation<'_, '_, E, H, L, R>
+{
     type Out = (bool, PairForce);
 
     #[inline(always)]
     fn warm(&self) -> Option<Warm<'_>> {
-        warm(self.slot, self.history.as_deref())
+        warm(self.slot, self.history.stored())
     }
 
     #[inline(always)]
@@ -395,9 +421,9 @@ impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, 
     }
 
     #[inline(always)]
-    fn ellipse(mut self, proximity: Proximity<AnyContact>) -> Self::Out {
+    fn ellipse(self, proximity: Proximity<AnyContact>) -> Self::Out {
         let wall = self.wall_velocity();
-        let proximity = keep(self.history.as_deref_mut(), proximity);
+        let proximity = keep(self.history.stored_mut(), proximity);
         self.respond(proximity, None, wall)
     }
 }
@@ -406,13 +432,13 @@ impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, 
 /// the grains, each pair's added as soon as it is computed: the serial step's one pass
 /// over the pairs, the same terms in the same order as [`Incidence::sum`] gathers them.
 /// Returns the first pair found contained, if any. `chords` are the pairs' chord
-/// histories (one per pair, or none: `Chords::stored_mut`), `springs` their rolling
+/// histories (one per pair: `Chords::arrays_mut`), `springs` their rolling
 /// springs for `rolling` (see [`evaluate`]). With `E`, each pair's energy accounting is
 /// in `energy` (one per pair; unread without `E`).
 #[allow(clippy::too_many_arguments)] // reason: the pair arrays and the grains' sums, one call site
-pub fn evaluate_all<const E: bool, L: PairLaws, R: Rolling>(
+pub fn evaluate_all<const E: bool, H: History, L: PairLaws, R: Rolling>(
     slots: &mut [PairSlot],
-    chords: &mut [ChordHistory],
+    chords: &mut [H],
     springs: &mut [R::Spring],
     energy: &mut [PairEnergy],
     cx: &PairContext,
@@ -426,12 +452,11 @@ pub fn evaluate_all<const E: bool, L: PairLaws, R: Rolling>(
     force.fill(Vector::zeros());
     torque.fill(0.0);
     let mut first = None;
-    let pairs = slots.iter_mut().zip(springs);
-    for (q, (slot, spring)) in pairs.enumerate() {
+    let pairs = slots.iter_mut().zip(chords).zip(springs);
+    for (q, ((slot, history), spring)) in pairs.enumerate() {
         let mut unused = PairEnergy::default();
         let energy = if E { &mut energy[q] } else { &mut unused };
-        let history = chords.get_mut(q);
-        let (inside, f) = evaluate::<E, L, R>(slot, history, spring, energy, cx, model);
+        let (inside, f) = evaluate::<E, H, L, R>(slot, history, spring, energy, cx, model);
         if inside {
             contained(&mut first, q);
         }

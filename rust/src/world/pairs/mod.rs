@@ -20,4 +20,4 @@ pub use grain::{Grain, GrainArrays};
 pub use incidence::Incidence;
 pub use laws::{Hertz, Linear, PairLaws};
 pub use rolling::{carry, Epsd, NoRolling, Rolling, RollingInput, RollingStep};
-pub use slot::{merge, ChordHistory, Chords, PairSlot};
+pub use slot::{merge, ChordHistory, Chords, ChordsMut, History, NoChord, PairSlot};

@@ -6,7 +6,7 @@
 //! kept only in a scene with an ellipse.
 
 use crate::math::{perp, Real, Vector};
-use std::iter::{repeat, Chain, Repeat, Take};
+use std::iter::{repeat_n, Chain, RepeatN};
 use std::ops::Index;
 use std::slice;
 
@@ -44,6 +44,54 @@ pub struct ChordHistory {
     pub four_crossings: bool,
 }
 
+/// What the pair loop keeps of each pair's chord history: a [`ChordHistory`] in a
+/// scene with an ellipse, nothing ([`NoChord`]) in one without. The pair loop is
+/// compiled for each (`World::forces`), so that a disk pile's loop reads no history and
+/// tests no grain's kind at run time.
+pub trait History: Copy + Default + Send + Sync {
+    /// Whether the scene may have an ellipse (`false`: every grain is a disk).
+    const ELLIPSES: bool;
+
+    /// The stored history, if any.
+    fn stored(&self) -> Option<&ChordHistory>;
+
+    /// The stored history to write, if any.
+    fn stored_mut(&mut self) -> Option<&mut ChordHistory>;
+}
+
+impl History for ChordHistory {
+    const ELLIPSES: bool = true;
+
+    #[inline(always)]
+    fn stored(&self) -> Option<&ChordHistory> {
+        Some(self)
+    }
+
+    #[inline(always)]
+    fn stored_mut(&mut self) -> Option<&mut ChordHistory> {
+        Some(self)
+    }
+}
+
+/// The history of a pair in a scene without ellipses: none (a zero-sized type, so that
+/// an array of them, one per pair, takes no memory).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NoChord;
+
+impl History for NoChord {
+    const ELLIPSES: bool = false;
+
+    #[inline(always)]
+    fn stored(&self) -> Option<&ChordHistory> {
+        None
+    }
+
+    #[inline(always)]
+    fn stored_mut(&mut self) -> Option<&mut ChordHistory> {
+        None
+    }
+}
+
 /// The chord history of each pair of `World::pairs`, stored only in a scene with an
 /// ellipse (40 bytes a pair that a disk pair never reads or writes): without, every pair
 /// reads the empty history (`ChordHistory::default()`, what a disk pair's always is).
@@ -51,12 +99,20 @@ pub struct ChordHistory {
 pub struct Chords {
     /// One per pair if `kept`, else empty.
     stored: Vec<ChordHistory>,
+    /// One per pair if not `kept` (no memory), else empty.
+    absent: Vec<NoChord>,
     /// Whether the histories are stored.
     kept: bool,
-    /// The number of pairs.
-    pairs: usize,
     /// The empty history every pair reads when none is stored.
     none: ChordHistory,
+}
+
+/// The pairs' histories as the pair loop takes them ([`Chords::arrays_mut`]).
+pub enum ChordsMut<'a> {
+    /// One stored history per pair (a scene with an ellipse).
+    Kept(&'a mut [ChordHistory]),
+    /// None stored (a scene without ellipses).
+    Absent(&'a mut [NoChord]),
 }
 
 impl Chords {
@@ -70,12 +126,12 @@ impl Chords {
 
     /// The number of pairs.
     pub fn len(&self) -> usize {
-        self.pairs
+        self.stored.len() + self.absent.len()
     }
 
     /// Whether there are no pairs.
     pub fn is_empty(&self) -> bool {
-        self.pairs == 0
+        self.len() == 0
     }
 
     /// Pair `q`'s history to write, `None` if none is stored.
@@ -84,21 +140,21 @@ impl Chords {
         self.stored.get_mut(q)
     }
 
-    /// The stored histories, one per pair, or empty if none is stored (for the pair
-    /// loop's chunks, `parallel::chunked!`).
-    pub fn stored_mut(&mut self) -> &mut [ChordHistory] {
-        &mut self.stored
+    /// The histories, one per pair, for the pair loop.
+    pub fn arrays_mut(&mut self) -> ChordsMut<'_> {
+        if self.kept {
+            ChordsMut::Kept(&mut self.stored)
+        } else {
+            ChordsMut::Absent(&mut self.absent)
+        }
     }
 
-    /// [`merge`] of the `slots` and these histories for the sorted `keys` (the slots
-    /// alone if none are stored).
+    /// [`merge`] of the `slots` and these histories for the sorted `keys`.
     pub fn merge(&mut self, slots: &mut Vec<PairSlot>, keys: &[(u32, u32)]) {
-        self.pairs = keys.len();
         if self.kept {
             merge(slots, &mut self.stored, keys);
         } else {
-            // A vector of `()` is not allocated.
-            merge(slots, &mut vec![(); slots.len()], keys);
+            merge(slots, &mut self.absent, keys);
         }
     }
 
@@ -112,20 +168,18 @@ impl Index<usize> for Chords {
     type Output = ChordHistory;
 
     fn index(&self, q: usize) -> &ChordHistory {
-        assert!(q < self.pairs, "pair {q} of {}", self.pairs);
+        assert!(q < self.len(), "pair {q} of {}", self.len());
         self.stored.get(q).unwrap_or(&self.none)
     }
 }
 
 impl<'a> IntoIterator for &'a Chords {
     type Item = &'a ChordHistory;
-    type IntoIter = Take<Chain<slice::Iter<'a, ChordHistory>, Repeat<&'a ChordHistory>>>;
+    type IntoIter = Chain<slice::Iter<'a, ChordHistory>, RepeatN<&'a ChordHistory>>;
 
     fn into_iter(self) -> Self::IntoIter {
-        self.stored
-            .iter()
-            .chain(repeat(&self.none))
-            .take(self.pairs)
+        let absent = repeat_n(&self.none, self.absent.len());
+        self.stored.iter().chain(absent)
     }
 }
 
@@ -165,7 +219,7 @@ impl PairSlot {
 }
 
 /// Rebuilds `slots` and the array `chords` alongside them (the chord histories, or
-/// `()`s where none are stored) for the sorted `keys`, carrying each surviving pair's
+/// [`NoChord`]s where none are stored) for the sorted `keys`, carrying each surviving pair's
 /// history over (a merge of two sorted lists; no hashing, so the order is fixed). In
 /// place, without a second copy of the slots: a forward pass packs the surviving slots
 /// to the front (each moves down or stays), then a backward pass spreads them to their
