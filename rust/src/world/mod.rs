@@ -824,6 +824,7 @@ struct PairArrays<'a, S> {
 /// pairs), or, if the forces are `gathered`, on the executor's threads, each pair's
 /// force left in `out` (the same terms in the same order, `Forces::Gather`). Returns
 /// the first pair found contained, if any.
+#[inline(never)]
 fn evaluate_pairs<const E: bool, H: History, L: PairLaws, R: Rolling>(
     exec: &Executor,
     gathered: bool,
