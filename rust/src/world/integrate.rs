@@ -171,62 +171,89 @@ pub fn pass(
     let (inverse_mass, inverse_inertia) = (&p.inverse_mass, &p.inverse_inertia);
     let (shape, bonded) = (&p.shape, &p.bonded);
     let ellipses = p.any_ellipse;
-    chunked!(
-        exec,
-        n,
-        (
-            p.acceleration,
-            p.angular_acceleration,
-            p.velocity,
-            p.omega,
-            p.position,
-            p.angle,
-            p.axis,
-            p.ellipse,
-            grains
-        ),
-        |base,
-         acceleration: Vector,
-         angular_acceleration: Real,
-         velocity: Vector,
-         omega: Real,
-         position: Vector,
-         angle: Real,
-         axis: Vector,
-         ellipse: Ellipse,
-         grains: Grain| {
-            let len = velocity.len();
-            let mut chunk = GrainChunk {
-                acceleration: &mut acceleration[..len],
-                angular_acceleration: &mut angular_acceleration[..len],
-                velocity,
-                omega: &mut omega[..len],
-                position: &mut position[..len],
-                angle: &mut angle[..len],
-                axis: &mut axis[..len],
-                ellipse: &mut ellipse[..len],
-                grains: &mut grains[..len],
-                inverse_mass: part(inverse_mass, base, len),
-                inverse_inertia: part(inverse_inertia, base, len),
-                shape: part(shape, base, len),
-                bonded: part(bonded, base, len),
-                ellipses,
-                base,
-            };
-            let drift = drift.map(|d| (d.dt, part(d.since, base, len), d.limit));
-            let sums = (part(force, base, len), part(torque, base, len));
-            // One loop for each medium, compiled with the medium known.
-            let (not_finite, moved) = match liquid {
-                None => {
-                    let field = kick.map_or(Vector::zeros(), |k| k.field);
-                    chunk.sweep(kick, sums, drift, Dry(field))
-                }
-                Some(liquid) => chunk.sweep(kick, sums, drift, liquid),
-            };
-            (not_finite.map(|k| base + k), moved)
-        },
-        |(a, m): (Option<usize>, bool), (b, o)| (a.or(b), m | o)
-    )
+    let body = |base: usize,
+                acceleration: &mut [Vector],
+                angular_acceleration: &mut [Real],
+                velocity: &mut [Vector],
+                omega: &mut [Real],
+                position: &mut [Vector],
+                angle: &mut [Real],
+                ellipse: &mut [Ellipse],
+                grains: &mut [Grain]| {
+        let len = velocity.len();
+        let mut chunk = GrainChunk {
+            acceleration: &mut acceleration[..len],
+            angular_acceleration: &mut angular_acceleration[..len],
+            velocity,
+            omega: &mut omega[..len],
+            position: &mut position[..len],
+            angle: &mut angle[..len],
+            ellipse,
+            grains: &mut grains[..len],
+            inverse_mass: part(inverse_mass, base, len),
+            inverse_inertia: part(inverse_inertia, base, len),
+            shape: part(shape, base, len),
+            bonded: part(bonded, base, len),
+            ellipses,
+            base,
+        };
+        let drift = drift.map(|d| (d.dt, part(d.since, base, len), d.limit));
+        let sums = (part(force, base, len), part(torque, base, len));
+        // One loop for each medium, compiled with the medium known.
+        let (not_finite, moved) = match liquid {
+            None => {
+                let field = kick.map_or(Vector::zeros(), |k| k.field);
+                chunk.sweep(kick, sums, drift, Dry(field))
+            }
+            Some(liquid) => chunk.sweep(kick, sums, drift, liquid),
+        };
+        (not_finite.map(|k| base + k), moved)
+    };
+    // A scene without ellipses keeps no `Particles::ellipse` to cut into chunks.
+    if ellipses {
+        chunked!(
+            exec,
+            n,
+            (
+                p.acceleration,
+                p.angular_acceleration,
+                p.velocity,
+                p.omega,
+                p.position,
+                p.angle,
+                p.ellipse,
+                grains
+            ),
+            |base,
+             a: Vector,
+             al: Real,
+             v: Vector,
+             w: Real,
+             x: Vector,
+             th: Real,
+             e: Ellipse,
+             g: Grain| body(base, a, al, v, w, x, th, e, g),
+            |(a, m): (Option<usize>, bool), (b, o)| (a.or(b), m | o)
+        )
+    } else {
+        chunked!(
+            exec,
+            n,
+            (
+                p.acceleration,
+                p.angular_acceleration,
+                p.velocity,
+                p.omega,
+                p.position,
+                p.angle,
+                grains
+            ),
+            |base, a: Vector, al: Real, v: Vector, w: Real, x: Vector, th: Real, g: Grain| {
+                body(base, a, al, v, w, x, th, &mut [], g)
+            },
+            |(a, m): (Option<usize>, bool), (b, o)| (a.or(b), m | o)
+        )
+    }
 }
 
 /// The arrays of a chunk of grains that [`pass`] reads and writes, all of one length.
@@ -237,7 +264,7 @@ struct GrainChunk<'a> {
     omega: &'a mut [Real],
     position: &'a mut [Vector],
     angle: &'a mut [Real],
-    axis: &'a mut [Vector],
+    /// The chunk's `Particles::ellipse`, empty in a scene without ellipses.
     ellipse: &'a mut [Ellipse],
     grains: &'a mut [Grain],
     inverse_mass: &'a [Real],
@@ -359,7 +386,7 @@ impl GrainChunk<'_> {
         );
         let (velocity, omega) = (&mut self.velocity[..len], &mut self.omega[..len]);
         let (position, angle) = (&mut self.position[..len], &mut self.angle[..len]);
-        let (axis, ellipse) = (&mut self.axis[..len], &mut self.ellipse[..len]);
+        let ellipse = &mut self.ellipse[..if self.ellipses { len } else { 0 }];
         let grains = &mut self.grains[..len];
         let (inverse_mass, inverse_inertia) =
             (&self.inverse_mass[..len], &self.inverse_inertia[..len]);
@@ -370,10 +397,9 @@ impl GrainChunk<'_> {
             if !bonded[k] {
                 let (mut v, mut w) = (velocity[k], omega[k]);
                 let (mut a, mut al) = (acceleration[k], alpha[k]);
-                // The body axis a medium reads: a disk's `axis` is whatever it was built
-                // with (a restart rebuilds it from the current angle), so +x.
+                // The body axis a medium reads (a disk's: +x, `Particles::axis`).
                 let body = if shape[k] == ShapeKind::Ellipse {
-                    axis[k]
+                    ellipse[k].axis
                 } else {
                     Vector::new(1.0, 0.0)
                 };
@@ -398,13 +424,11 @@ impl GrainChunk<'_> {
                     position[k] += v * dt;
                     angle[k] += w * dt;
                     moved |= (position[k] - since[k]).norm_squared() > limit;
-                    // A disk's contacts never read its axis: skip the sin/cos. Nor does
-                    // a disk-only scene read a disk's `ellipse` entry: skip that stream
-                    // (64 B a grain) there.
+                    // A disk's contacts never read its axis: skip the sin/cos. A scene
+                    // without ellipses keeps no `ellipse` entries.
                     if shape[k] == ShapeKind::Ellipse {
-                        axis[k] = unit(angle[k]);
                         ellipse[k].center = position[k];
-                        ellipse[k].axis = axis[k];
+                        ellipse[k].axis = unit(angle[k]);
                     } else if self.ellipses {
                         ellipse[k].center = position[k];
                     }
@@ -478,7 +502,6 @@ mod tests {
                 omega: &mut p.omega,
                 position: &mut p.position,
                 angle: &mut p.angle,
-                axis: &mut p.axis,
                 ellipse: &mut p.ellipse,
                 grains: &mut grains,
                 inverse_mass: &p.inverse_mass,

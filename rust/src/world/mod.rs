@@ -24,8 +24,8 @@ use fluid::Fluid;
 use integrate::Forces;
 use pairs::{split_mobility, Dashpot, Implicit};
 use pairs::{
-    ChordHistory, Epsd, Grain, GrainArrays, Hertz, Incidence, Linear, NoRolling, PairContext,
-    PairForce, PairLaws, PairSlot, Rolling,
+    Chords, ChordsMut, Epsd, Grain, GrainArrays, Hertz, History, Incidence, Linear, NoRolling,
+    PairContext, PairForce, PairLaws, PairSlot, Rolling,
 };
 use particles::Particles;
 use spec::{Continuation, SceneSpec};
@@ -59,8 +59,9 @@ pub struct World {
     pub step: u64,
     /// Candidate pairs with their contact history, sorted by `(i, j)`.
     pub pairs: Vec<PairSlot>,
-    /// The chord history of each pair in `pairs` (ellipse pairs only).
-    pub chords: Vec<ChordHistory>,
+    /// The chord history of each pair in `pairs` (ellipse pairs only; stored only in a
+    /// scene with an ellipse).
+    pub chords: Chords,
     /// How many times the candidate list was rebuilt.
     pub rebuilds: u64,
     /// How ellipse pairs are solved.
@@ -170,7 +171,7 @@ impl World {
             time: spec.time,
             step: spec.step,
             pairs: Vec::new(),
-            chords: Vec::new(),
+            chords: Chords::new(ellipses > 0),
             rebuilds: 0,
             contact_method: spec.contact_method,
             laws,
@@ -266,7 +267,14 @@ impl World {
         }
         let (p, grains, walls) = (&self.particles, &self.grains, &self.walls);
         let mut history = self.chords[q];
-        match pairs::geometry(slot, &mut history, p, grains, walls, self.contact_method) {
+        match pairs::geometry(
+            slot,
+            Some(&mut history),
+            p,
+            grains,
+            walls,
+            self.contact_method,
+        ) {
             Proximity::Touching(c) => Some(c),
             Proximity::Separated | Proximity::Contained => None,
         }
@@ -343,7 +351,7 @@ impl World {
                 let (springs, scratch) = (&mut self.rolling_springs, &mut self.rolling_scratch);
                 pairs::carry(&self.pairs, springs, &self.keys, scratch);
             }
-            pairs::merge(&mut self.pairs, &mut self.chords, &self.keys);
+            self.chords.merge(&mut self.pairs, &self.keys);
             self.incidence.invalidate();
         }
         if let Some(d) = &mut self.drives {
@@ -369,7 +377,7 @@ impl World {
             if slot.key() != (h.i, h.j) {
                 continue;
             }
-            let (method, history) = (self.contact_method, &mut self.chords[k]);
+            let (method, history) = (self.contact_method, self.chords.get_mut(k));
             let (p, grains) = (&self.particles, &self.grains);
             if let Proximity::Touching(c) =
                 pairs::geometry(slot, history, p, grains, &self.walls, method)
@@ -404,7 +412,9 @@ impl World {
                 slot.tangential_spring = c.tangential;
                 slot.normal = c.normal;
                 slot.point = c.point;
-                self.chords[k].chord = c.chord;
+                if let Some(history) = self.chords.get_mut(k) {
+                    history.chord = c.chord;
+                }
                 if !self.rolling.is_empty() {
                     self.rolling_springs[k] = c.rolling;
                 }
@@ -541,63 +551,29 @@ impl World {
             advance,
             drives: self.drives.as_ref().map(|d| &d.drive[..]),
         };
-        let contained = if !gathers {
-            // Serially each pair's force is added as soon as it is computed (one pass
-            // over the pairs), the same terms in the same order as `Forces::Gather`.
-            pairs::evaluate_all::<E, L, R>(
-                &mut self.pairs,
-                &mut self.chords,
-                springs,
-                &mut energy,
-                &cx,
-                model,
-                &mut force,
-                &mut torque,
-            )
-        } else {
+        if gathers {
             if self.incidence.is_stale() {
                 self.incidence.build(&self.pairs, n);
             }
             self.pair_forces
                 .resize(self.pairs.len(), PairForce::default());
-            if E {
-                chunked!(
-                    self.exec,
-                    n,
-                    (self.pairs, self.chords, springs, self.pair_forces, energy),
-                    |base,
-                     slots: PairSlot,
-                     chords: ChordHistory,
-                     springs: R::Spring,
-                     out: PairForce,
-                     e: PairEnergy| {
-                        evaluate_chunk::<E, L, R>(base, slots, chords, springs, out, e, &cx, model)
-                    },
-                    |a: Option<usize>, b| a.or(b)
-                )
-            } else {
-                chunked!(
-                    self.exec,
-                    n,
-                    (self.pairs, self.chords, springs, self.pair_forces),
-                    |base,
-                     slots: PairSlot,
-                     chords: ChordHistory,
-                     springs: R::Spring,
-                     out: PairForce| {
-                        evaluate_chunk::<E, L, R>(
-                            base,
-                            slots,
-                            chords,
-                            springs,
-                            out,
-                            &mut [],
-                            &cx,
-                            model,
-                        )
-                    },
-                    |a: Option<usize>, b| a.or(b)
-                )
+        }
+        let arrays = PairArrays {
+            slots: &mut self.pairs,
+            springs,
+            out: &mut self.pair_forces,
+            energy: &mut energy,
+            force: &mut force,
+            torque: &mut torque,
+        };
+        // The loop compiled for the histories the scene keeps: a scene of disks keeps
+        // none, and its loop tests no grain's kind (`pairs::History`).
+        let contained = match self.chords.arrays_mut() {
+            ChordsMut::Kept(chords) => {
+                evaluate_pairs::<E, _, L, R>(&self.exec, gathers, chords, arrays, &cx, model)
+            }
+            ChordsMut::Absent(chords) => {
+                evaluate_pairs::<E, _, L, R>(&self.exec, gathers, chords, arrays, &cx, model)
             }
         };
         if let Some(ledger) = &mut self.energy {
@@ -831,15 +807,77 @@ impl World {
     }
 }
 
-/// Evaluates a chunk of the pairs (`slots`, the first being pair `base`), leaving each
-/// pair's force in `out` and, with `E`, its energy accounting in `energy` (unread
-/// without). Returns the first pair found contained, if any.
+/// The pairs' arrays the pair loop writes: their slots, rolling springs and (when the
+/// forces are gathered) forces, their energy accounting (read only with `E`), and the
+/// grains' sums (when the forces are not gathered).
+struct PairArrays<'a, S> {
+    slots: &'a mut [PairSlot],
+    springs: &'a mut [S],
+    out: &'a mut [PairForce],
+    energy: &'a mut [PairEnergy],
+    force: &'a mut [Vector],
+    torque: &'a mut [Real],
+}
+
+/// Evaluates every pair with its chord history in `chords` (one per pair): serially
+/// each pair's force added to the grains as soon as it is computed (one pass over the
+/// pairs), or, if the forces are `gathered`, on the executor's threads, each pair's
+/// force left in `out` (the same terms in the same order, `Forces::Gather`). Returns
+/// the first pair found contained, if any.
+#[inline(never)]
+fn evaluate_pairs<const E: bool, H: History, L: PairLaws, R: Rolling>(
+    exec: &Executor,
+    gathered: bool,
+    chords: &mut [H],
+    a: PairArrays<'_, R::Spring>,
+    cx: &PairContext,
+    model: (L, R),
+) -> Option<usize> {
+    let n = cx.particles.len();
+    let springs = a.springs;
+    if !gathered {
+        return pairs::evaluate_all::<E, H, L, R>(
+            a.slots, chords, springs, a.energy, cx, model, a.force, a.torque,
+        );
+    }
+    if E {
+        chunked!(
+            exec,
+            n,
+            (a.slots, chords, springs, a.out, a.energy),
+            |base,
+             slots: PairSlot,
+             chords: H,
+             springs: R::Spring,
+             out: PairForce,
+             e: PairEnergy| {
+                evaluate_chunk::<E, H, L, R>(base, slots, chords, springs, out, e, cx, model)
+            },
+            |a: Option<usize>, b| a.or(b)
+        )
+    } else {
+        chunked!(
+            exec,
+            n,
+            (a.slots, chords, springs, a.out),
+            |base, slots: PairSlot, chords: H, springs: R::Spring, out: PairForce| {
+                evaluate_chunk::<E, H, L, R>(base, slots, chords, springs, out, &mut [], cx, model)
+            },
+            |a: Option<usize>, b| a.or(b)
+        )
+    }
+}
+
+/// Evaluates a chunk of the pairs (`slots`, the first being pair `base`; `chords` their
+/// chord histories), leaving each pair's force in `out` and, with `E`, its energy
+/// accounting in `energy` (unread without). Returns the first pair found contained, if
+/// any.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // reason: the chunk's arrays, one call site
-fn evaluate_chunk<const E: bool, L: PairLaws, R: Rolling>(
+fn evaluate_chunk<const E: bool, H: History, L: PairLaws, R: Rolling>(
     base: usize,
     slots: &mut [PairSlot],
-    chords: &mut [ChordHistory],
+    chords: &mut [H],
     springs: &mut [R::Spring],
     out: &mut [PairForce],
     energy: &mut [PairEnergy],
@@ -851,7 +889,7 @@ fn evaluate_chunk<const E: bool, L: PairLaws, R: Rolling>(
     for (k, (((slot, history), spring), out)) in pairs.enumerate() {
         let mut unused = PairEnergy::default();
         let e = if E { &mut energy[k] } else { &mut unused };
-        let (inside, force) = pairs::evaluate::<E, L, R>(slot, history, spring, e, cx, model);
+        let (inside, force) = pairs::evaluate::<E, H, L, R>(slot, history, spring, e, cx, model);
         *out = force;
         if inside {
             pairs::contained(&mut first, base + k);

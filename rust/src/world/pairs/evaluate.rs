@@ -4,7 +4,7 @@
 use super::dashpot::DashpotInput;
 use super::laws::PairLaws;
 use super::rolling::{Rolling, RollingInput};
-use super::{ChordHistory, Grain, PairSlot};
+use super::{ChordHistory, Grain, History, PairSlot};
 use crate::contact::{
     pair_contact, AnyContact, Contact, ContactMethod, DiskLevers, Proximity, Response, Side, Warm,
 };
@@ -55,10 +55,13 @@ pub struct PairContext<'a> {
 
 /// Hands the contact of pair `(i, j)` where the grains are now to `response`, by the
 /// kernel for its kinds ([`pair_contact`]). The grains are read as packed, an ellipse
-/// and a disk's circle in place from `Particles::ellipse` (a disk's entry is kept in
-/// step when the scene has an ellipse, the only case a kernel reads it).
+/// and a disk's circle in place from `Particles::ellipse` (kept only in a scene with an
+/// ellipse, the only case a kernel reads it): `ellipses` is whether the scene has an
+/// ellipse (`Particles::any_ellipse`); without, no grain's kind is tested: each is a
+/// disk.
 #[inline(always)]
 fn contact<R: Response>(
+    ellipses: bool,
     (i, j): (usize, usize),
     p: &Particles,
     grains: &[Grain],
@@ -73,15 +76,17 @@ fn contact<R: Response>(
     // a disk's circle given only where a kernel reads it.
     let found = if j < n {
         let gj = &grains[j];
-        if gi.disk && gj.disk {
+        if !ellipses || (gi.disk && gj.disk) {
             // Two disks: no `ellipse` entry is read, none is looked up.
             pair_contact(disk(gi, None), disk(gj, None), method, response)
         } else {
-            grains_contact((gi, &e[i]), (gj, &e[j]), method, response)
+            // Every grain has an entry where the scene has an ellipse.
+            let (ei, ej) = (Some(&e[i]), Some(&e[j]));
+            grains_contact(ellipses, (gi, ei), (gj, ej), method, response)
         }
     } else {
         let wall = Side::Wall(&walls[j - n]);
-        if gi.disk {
+        if !ellipses || gi.disk {
             pair_contact(disk(gi, None), wall, method, response)
         } else {
             pair_contact(Side::Ellipse(&e[i]), wall, method, response)
@@ -90,32 +95,55 @@ fn contact<R: Response>(
     found.expect("a grain first")
 }
 
-/// The contact of two grains, each packed with its entry in `Particles::ellipse`, by
-/// the kernel for their kinds (see [`contact`]).
+/// The contact of two grains, each packed with its entry in `Particles::ellipse` (none
+/// in a scene without ellipses), by the kernel for their kinds (see [`contact`]; two
+/// disks without `ellipses`).
 #[inline(always)]
 fn grains_contact<R: Response>(
-    (gi, ei): (&Grain, &Ellipse),
-    (gj, ej): (&Grain, &Ellipse),
+    ellipses: bool,
+    (gi, ei): (&Grain, Option<&Ellipse>),
+    (gj, ej): (&Grain, Option<&Ellipse>),
     method: ContactMethod,
     response: R,
 ) -> Option<R::Out> {
+    if !ellipses {
+        return pair_contact(disk(gi, None), disk(gj, None), method, response);
+    }
     match (gi.disk, gj.disk) {
         (true, true) => pair_contact(disk(gi, None), disk(gj, None), method, response),
-        (true, false) => pair_contact(disk(gi, Some(ei)), Side::Ellipse(ej), method, response),
-        (false, true) => pair_contact(Side::Ellipse(ei), disk(gj, Some(ej)), method, response),
-        (false, false) => pair_contact(Side::Ellipse(ei), Side::Ellipse(ej), method, response),
+        (true, false) => {
+            let (ei, ej) = (entry(ei), entry(ej));
+            pair_contact(disk(gi, Some(ei)), Side::Ellipse(ej), method, response)
+        }
+        (false, true) => {
+            let (ei, ej) = (entry(ei), entry(ej));
+            pair_contact(Side::Ellipse(ei), disk(gj, Some(ej)), method, response)
+        }
+        (false, false) => {
+            let (ei, ej) = (entry(ei), entry(ej));
+            pair_contact(Side::Ellipse(ei), Side::Ellipse(ej), method, response)
+        }
     }
 }
 
-/// The second grain of a pair across the seam of a periodic box (`PairSlot::image`
-/// not 0), packed and as an ellipse entry, at its image near the first.
+/// A grain's entry in `Particles::ellipse`, which a pair with an ellipse always has.
 #[inline(always)]
-fn image(slot: &PairSlot, p: &Particles, grains: &[Grain]) -> (Grain, Ellipse) {
+fn entry(e: Option<&Ellipse>) -> &Ellipse {
+    e.expect("an ellipse entry: the scene has an ellipse")
+}
+
+/// The second grain of a pair across the seam of a periodic box (`PairSlot::image`
+/// not 0), packed and as an ellipse entry (if the scene keeps them), at its image near
+/// the first.
+#[inline(always)]
+fn image(slot: &PairSlot, p: &Particles, grains: &[Grain]) -> (Grain, Option<Ellipse>) {
     let j = slot.j as usize;
     let shift = slot.image as Real * p.period;
-    let (mut g, mut e) = (grains[j], p.ellipse[j]);
+    let (mut g, mut e) = (grains[j], p.ellipse.get(j).copied());
     g.position.x += shift;
-    e.center.x += shift;
+    if let Some(e) = &mut e {
+        e.center.x += shift;
+    }
     (g, e)
 }
 
@@ -129,16 +157,23 @@ fn disk<'a>(g: &Grain, circle: Option<&'a Ellipse>) -> Side<'a> {
 /// The warm start of an ellipse pair that touched at the last evaluation: its chord
 /// (chord method) or its normal (Perram–Wertheim).
 #[inline(always)]
-fn warm<'a>(slot: &PairSlot, history: &'a ChordHistory) -> Option<Warm<'a>> {
-    slot.touching.then_some(Warm {
-        chord: &history.chord,
+fn warm<'a>(slot: &PairSlot, history: Option<&'a ChordHistory>) -> Option<Warm<'a>> {
+    slot.touching.then(|| Warm {
+        chord: &stored(history).chord,
         normal: slot.normal,
     })
 }
 
+/// A pair's chord history, which a pair with an ellipse always has (`Chords`).
+#[inline(always)]
+fn stored<T>(history: Option<T>) -> T {
+    history.expect("a chord history: the scene has an ellipse")
+}
+
 /// The contact of a pair with an ellipse, its chord-method history kept in `history`.
 #[inline(always)]
-fn keep(history: &mut ChordHistory, proximity: Proximity<AnyContact>) -> Proximity {
+fn keep(history: Option<&mut ChordHistory>, proximity: Proximity<AnyContact>) -> Proximity {
+    let history = stored(history);
     proximity.map(|c| {
         if let Some(chord) = c.chord {
             history.chord = chord;
@@ -149,14 +184,14 @@ fn keep(history: &mut ChordHistory, proximity: Proximity<AnyContact>) -> Proximi
 }
 
 /// The response of [`geometry`]: the contact, an ellipse pair's history kept.
-struct Geometry<'a>(&'a PairSlot, &'a mut ChordHistory);
+struct Geometry<'a>(&'a PairSlot, Option<&'a mut ChordHistory>);
 
 impl Response for Geometry<'_> {
     type Out = Proximity;
 
     #[inline(always)]
     fn warm(&self) -> Option<Warm<'_>> {
-        warm(self.0, self.1)
+        warm(self.0, self.1.as_deref())
     }
 
     #[inline(always)]
@@ -176,11 +211,12 @@ impl Response for Geometry<'_> {
 }
 
 /// The geometry of a pair where the grains are now (see [`contact`]); an ellipse pair
-/// keeps the chord method's result in `history`.
+/// keeps the chord method's result in `history` (`None` where the scene keeps no
+/// chords, `Chords`).
 #[inline(always)]
 pub fn geometry(
     slot: &PairSlot,
-    history: &mut ChordHistory,
+    history: Option<&mut ChordHistory>,
     p: &Particles,
     grains: &[Grain],
     walls: &[Wall],
@@ -189,11 +225,20 @@ pub fn geometry(
     let pair = (slot.i as usize, slot.j as usize);
     if slot.image != 0 {
         let (gj, ej) = image(slot, p, grains);
-        let gi = (&grains[pair.0], &p.ellipse[pair.0]);
-        let found = grains_contact(gi, (&gj, &ej), method, Geometry(slot, history));
+        let gi = (&grains[pair.0], p.ellipse.get(pair.0));
+        let (ellipses, response) = (p.any_ellipse, Geometry(slot, history));
+        let found = grains_contact(ellipses, gi, (&gj, ej.as_ref()), method, response);
         return found.expect("a grain first");
     }
-    contact(pair, p, grains, walls, method, Geometry(slot, history))
+    contact(
+        p.any_ellipse,
+        pair,
+        p,
+        grains,
+        walls,
+        method,
+        Geometry(slot, history),
+    )
 }
 
 /// Evaluates the pair at the end of a step: contact geometry at the new positions,
@@ -217,7 +262,9 @@ pub fn geometry(
 ///
 /// The dispatcher hands each kind of pair to its own call of [`respond`]
 /// ([`Evaluation`]), so that each is compiled with its side and its geometry known (a
-/// disk pair then tests nothing past the two disk flags). `rolling` adds the rolling
+/// disk pair then tests nothing past the two disk flags). `history` is the pair's chord
+/// history ([`History`]): with [`super::NoChord`], a scene of disks, the dispatcher is
+/// compiled for disks alone and tests no flag. `rolling` adds the rolling
 /// resistance's torques with the pair's rolling `spring` (`NoRolling`: none); `laws`
 /// gives the pair's law at its contact (`Linear`: `cx.laws`).
 ///
@@ -225,19 +272,19 @@ pub fn geometry(
 /// the evaluation is compiled with and without it, and without it `energy` is not
 /// touched and the step does no extra work.
 #[inline(always)]
-pub fn evaluate<const E: bool, L: PairLaws, R: Rolling>(
+pub fn evaluate<const E: bool, H: History, L: PairLaws, R: Rolling>(
     slot: &mut PairSlot,
-    history: &mut ChordHistory,
+    history: &mut H,
     spring: &mut R::Spring,
     energy: &mut PairEnergy,
     cx: &PairContext,
     (laws, rolling): (L, R),
 ) -> (bool, PairForce) {
     if slot.image != 0 {
-        return evaluate_image::<E, L, R>(slot, history, spring, energy, cx, (laws, rolling));
+        return evaluate_image::<E, H, L, R>(slot, history, spring, energy, cx, (laws, rolling));
     }
     let (i, j, n) = (slot.i as usize, slot.j as usize, cx.particles.len());
-    let response = Evaluation::<E, L, R> {
+    let response = Evaluation::<E, H, L, R> {
         slot,
         history,
         energy,
@@ -250,6 +297,7 @@ pub fn evaluate<const E: bool, L: PairLaws, R: Rolling>(
         cx,
     };
     contact(
+        H::ELLIPSES,
         (i, j),
         cx.particles,
         cx.grains,
@@ -262,9 +310,9 @@ pub fn evaluate<const E: bool, L: PairLaws, R: Rolling>(
 /// [`evaluate`] of a pair across the seam of a periodic box, its second grain at its
 /// image near the first: the contact point, lever arms and history all near `i`.
 #[inline(never)]
-fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
+fn evaluate_image<const E: bool, H: History, L: PairLaws, R: Rolling>(
     slot: &mut PairSlot,
-    history: &mut ChordHistory,
+    history: &mut H,
     spring: &mut R::Spring,
     energy: &mut PairEnergy,
     cx: &PairContext,
@@ -273,8 +321,8 @@ fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
     let i = slot.i as usize;
     let (gj, ej) = image(slot, cx.particles, cx.grains);
     let gi = &cx.grains[i];
-    let ei = &cx.particles.ellipse[i];
-    let response = Evaluation::<E, L, R> {
+    let ei = cx.particles.ellipse.get(i);
+    let response = Evaluation::<E, H, L, R> {
         slot,
         history,
         energy,
@@ -286,15 +334,17 @@ fn evaluate_image<const E: bool, L: PairLaws, R: Rolling>(
         wall: usize::MAX,
         cx,
     };
-    let found = grains_contact((gi, ei), (&gj, &ej), cx.method, response);
+    let gj = (&gj, ej.as_ref());
+    let found = grains_contact(H::ELLIPSES, (gi, ei), gj, cx.method, response);
     found.expect("a grain first")
 }
 
 /// The response of [`evaluate`]: the law's ([`respond`]), written out for each kind of
 /// pair and side.
-struct Evaluation<'a, 'c, const E: bool, L: PairLaws, R: Rolling> {
+struct Evaluation<'a, 'c, const E: bool, H: History, L: PairLaws, R: Rolling> {
     slot: &'a mut PairSlot,
-    history: &'a mut ChordHistory,
+    /// The pair's chord history (none stored in a scene without ellipses).
+    history: &'a mut H,
     /// The pair's energy accounting (read and written only with `E`).
     energy: &'a mut PairEnergy,
     spring: &'a mut R::Spring,
@@ -309,7 +359,7 @@ struct Evaluation<'a, 'c, const E: bool, L: PairLaws, R: Rolling> {
     cx: &'a PairContext<'c>,
 }
 
-impl<const E: bool, L: PairLaws, R: Rolling> Evaluation<'_, '_, E, L, R> {
+impl<const E: bool, H: History, L: PairLaws, R: Rolling> Evaluation<'_, '_, E, H, L, R> {
     /// The second side's material.
     #[inline(always)]
     fn m_j(&self) -> u32 {
@@ -354,12 +404,14 @@ impl<const E: bool, L: PairLaws, R: Rolling> Evaluation<'_, '_, E, L, R> {
     }
 }
 
-impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, L, R> {
+impl<const E: bool, H: History, L: PairLaws, R: Rolling> Response
+    for Evaluation<'_, '_, E, H, L, R>
+{
     type Out = (bool, PairForce);
 
     #[inline(always)]
     fn warm(&self) -> Option<Warm<'_>> {
-        warm(self.slot, self.history)
+        warm(self.slot, self.history.stored())
     }
 
     #[inline(always)]
@@ -376,7 +428,7 @@ impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, 
     #[inline(always)]
     fn ellipse(self, proximity: Proximity<AnyContact>) -> Self::Out {
         let wall = self.wall_velocity();
-        let proximity = keep(self.history, proximity);
+        let proximity = keep(self.history.stored_mut(), proximity);
         self.respond(proximity, None, wall)
     }
 }
@@ -384,7 +436,8 @@ impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, 
 /// Evaluates every pair in order (`evaluate`) and sums the forces and torques onto
 /// the grains, each pair's added as soon as it is computed: the serial step's one pass
 /// over the pairs, the same terms in the same order as [`Incidence::sum`] gathers them.
-/// Returns the first pair found contained, if any. `springs` are the pairs' rolling
+/// Returns the first pair found contained, if any. `chords` are the pairs' chord
+/// histories (one per pair: `Chords::arrays_mut`), `springs` their rolling
 /// springs for `rolling` (see [`evaluate`]). With `E`, each pair's energy accounting is
 /// in `energy` (one per pair; unread without `E`).
 ///
@@ -393,9 +446,9 @@ impl<const E: bool, L: PairLaws, R: Rolling> Response for Evaluation<'_, '_, E, 
 /// and since AVX has no fused multiply-add every operation is the same IEEE operation,
 /// so both copies give the same bits (as the chord kernel's, `contact::ellipse_ellipse`).
 #[allow(clippy::too_many_arguments)] // reason: the pair arrays and the grains' sums, one call site
-pub fn evaluate_all<const E: bool, L: PairLaws, R: Rolling>(
+pub fn evaluate_all<const E: bool, H: History, L: PairLaws, R: Rolling>(
     slots: &mut [PairSlot],
-    chords: &mut [ChordHistory],
+    chords: &mut [H],
     springs: &mut [R::Spring],
     energy: &mut [PairEnergy],
     cx: &PairContext,
@@ -407,16 +460,16 @@ pub fn evaluate_all<const E: bool, L: PairLaws, R: Rolling>(
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
         // SAFETY: the CPU supports AVX (detected just above).
-        return unsafe { evaluate_all_avx::<E, L, R>(pairs, cx, model, force, torque) };
+        return unsafe { evaluate_all_avx::<E, H, L, R>(pairs, cx, model, force, torque) };
     }
-    evaluate_all_body::<E, L, R>(pairs, cx, model, force, torque)
+    evaluate_all_body::<E, H, L, R>(pairs, cx, model, force, torque)
 }
 
 /// The arrays of the pairs [`evaluate_all`] reads and writes: the slots, their chords,
 /// rolling springs and energy accounting.
-type PairArrays<'a, S> = (
+type PairArrays<'a, H, S> = (
     &'a mut [PairSlot],
-    &'a mut [ChordHistory],
+    &'a mut [H],
     &'a mut [S],
     &'a mut [PairEnergy],
 );
@@ -424,20 +477,20 @@ type PairArrays<'a, S> = (
 /// [`evaluate_all_body`] compiled for AVX (see [`evaluate_all`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn evaluate_all_avx<const E: bool, L: PairLaws, R: Rolling>(
-    pairs: PairArrays<R::Spring>,
+fn evaluate_all_avx<const E: bool, H: History, L: PairLaws, R: Rolling>(
+    pairs: PairArrays<H, R::Spring>,
     cx: &PairContext,
     model: (L, R),
     force: &mut [Vector],
     torque: &mut [Real],
 ) -> Option<usize> {
-    evaluate_all_body::<E, L, R>(pairs, cx, model, force, torque)
+    evaluate_all_body::<E, H, L, R>(pairs, cx, model, force, torque)
 }
 
 /// The body of [`evaluate_all`].
 #[inline(always)]
-fn evaluate_all_body<const E: bool, L: PairLaws, R: Rolling>(
-    (slots, chords, springs, energy): PairArrays<R::Spring>,
+fn evaluate_all_body<const E: bool, H: History, L: PairLaws, R: Rolling>(
+    (slots, chords, springs, energy): PairArrays<H, R::Spring>,
     cx: &PairContext,
     model: (L, R),
     force: &mut [Vector],
@@ -453,7 +506,7 @@ fn evaluate_all_body<const E: bool, L: PairLaws, R: Rolling>(
     for (q, ((slot, history), spring)) in pairs.enumerate() {
         let mut unused = PairEnergy::default();
         let energy = if E { &mut energy[q] } else { &mut unused };
-        let (inside, f) = evaluate::<E, L, R>(slot, history, spring, energy, cx, model);
+        let (inside, f) = evaluate::<E, H, L, R>(slot, history, spring, energy, cx, model);
         if inside {
             contained(&mut first, q);
         }

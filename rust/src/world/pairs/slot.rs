@@ -1,11 +1,14 @@
 //! The pair slots: one per candidate pair, holding the contact history (the tangential
 //! spring, last step's normal and point) and this step's force, and their merge when the
 //! candidate list is rebuilt. The chord of an ellipse pair, which only ellipse pairs
-//! read, lives in a parallel array ([`ChordHistory`]) so that the slots of a disk pile
-//! stay small (the step streams over them: at 50,000 grains they no longer fit in
-//! cache).
+//! read, lives in a parallel array ([`Chords`]) so that the slots of a disk pile stay
+//! small (the step streams over them: at 50,000 grains they no longer fit in cache),
+//! kept only in a scene with an ellipse.
 
 use crate::math::{perp, Real, Vector};
+use std::iter::{repeat_n, Chain, RepeatN};
+use std::ops::Index;
+use std::slice;
 
 /// One candidate pair `(i, j)`, `i < j`; `j >= n` is wall `j - n`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,6 +42,145 @@ pub struct ChordHistory {
     /// Whether the chord method found four boundary crossings at the last evaluation
     /// (an overlap far beyond a sane time step; the documented fallback chord is used).
     pub four_crossings: bool,
+}
+
+/// What the pair loop keeps of each pair's chord history: a [`ChordHistory`] in a
+/// scene with an ellipse, nothing ([`NoChord`]) in one without. The pair loop is
+/// compiled for each (`World::forces`), so that a disk pile's loop reads no history and
+/// tests no grain's kind at run time.
+pub trait History: Copy + Default + Send + Sync {
+    /// Whether the scene may have an ellipse (`false`: every grain is a disk).
+    const ELLIPSES: bool;
+
+    /// The stored history, if any.
+    fn stored(&self) -> Option<&ChordHistory>;
+
+    /// The stored history to write, if any.
+    fn stored_mut(&mut self) -> Option<&mut ChordHistory>;
+}
+
+impl History for ChordHistory {
+    const ELLIPSES: bool = true;
+
+    #[inline(always)]
+    fn stored(&self) -> Option<&ChordHistory> {
+        Some(self)
+    }
+
+    #[inline(always)]
+    fn stored_mut(&mut self) -> Option<&mut ChordHistory> {
+        Some(self)
+    }
+}
+
+/// The history of a pair in a scene without ellipses: none (a zero-sized type, so that
+/// an array of them, one per pair, takes no memory).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NoChord;
+
+impl History for NoChord {
+    const ELLIPSES: bool = false;
+
+    #[inline(always)]
+    fn stored(&self) -> Option<&ChordHistory> {
+        None
+    }
+
+    #[inline(always)]
+    fn stored_mut(&mut self) -> Option<&mut ChordHistory> {
+        None
+    }
+}
+
+/// The chord history of each pair of `World::pairs`, stored only in a scene with an
+/// ellipse (40 bytes a pair that a disk pair never reads or writes): without, every pair
+/// reads the empty history (`ChordHistory::default()`, what a disk pair's always is).
+#[derive(Debug, Clone, Default)]
+pub struct Chords {
+    /// One per pair if `kept`, else empty.
+    stored: Vec<ChordHistory>,
+    /// One per pair if not `kept` (no memory), else empty.
+    absent: Vec<NoChord>,
+    /// Whether the histories are stored.
+    kept: bool,
+    /// The empty history every pair reads when none is stored.
+    none: ChordHistory,
+}
+
+/// The pairs' histories as the pair loop takes them ([`Chords::arrays_mut`]).
+pub enum ChordsMut<'a> {
+    /// One stored history per pair (a scene with an ellipse).
+    Kept(&'a mut [ChordHistory]),
+    /// None stored (a scene without ellipses).
+    Absent(&'a mut [NoChord]),
+}
+
+impl Chords {
+    /// No pairs yet; their histories stored if `kept` (a scene with an ellipse).
+    pub fn new(kept: bool) -> Self {
+        Chords {
+            kept,
+            ..Chords::default()
+        }
+    }
+
+    /// The number of pairs.
+    pub fn len(&self) -> usize {
+        self.stored.len() + self.absent.len()
+    }
+
+    /// Whether there are no pairs.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Pair `q`'s history to write, `None` if none is stored.
+    #[inline(always)]
+    pub fn get_mut(&mut self, q: usize) -> Option<&mut ChordHistory> {
+        self.stored.get_mut(q)
+    }
+
+    /// The histories, one per pair, for the pair loop.
+    pub fn arrays_mut(&mut self) -> ChordsMut<'_> {
+        if self.kept {
+            ChordsMut::Kept(&mut self.stored)
+        } else {
+            ChordsMut::Absent(&mut self.absent)
+        }
+    }
+
+    /// [`merge`] of the `slots` and these histories for the sorted `keys`.
+    pub fn merge(&mut self, slots: &mut Vec<PairSlot>, keys: &[(u32, u32)]) {
+        if self.kept {
+            merge(slots, &mut self.stored, keys);
+        } else {
+            merge(slots, &mut self.absent, keys);
+        }
+    }
+
+    /// Every pair's history, in pair order.
+    pub fn iter(&self) -> <&Chords as IntoIterator>::IntoIter {
+        self.into_iter()
+    }
+}
+
+impl Index<usize> for Chords {
+    type Output = ChordHistory;
+
+    fn index(&self, q: usize) -> &ChordHistory {
+        assert!(q < self.len(), "pair {q} of {}", self.len());
+        self.stored.get(q).unwrap_or(&self.none)
+    }
+}
+
+impl<'a> IntoIterator for &'a Chords {
+    type Item = &'a ChordHistory;
+    type IntoIter = Chain<slice::Iter<'a, ChordHistory>, RepeatN<&'a ChordHistory>>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        let absent = repeat_n(&self.none, self.absent.len());
+        self.stored.iter().chain(absent)
+    }
 }
 
 impl PairSlot {
@@ -76,14 +218,19 @@ impl PairSlot {
     }
 }
 
-/// Rebuilds `slots` and their `chords` for the sorted `keys`, carrying each surviving
-/// pair's history over (a merge of two sorted lists; no hashing, so the order is
-/// fixed). In place, without a second copy of the slots: a forward pass packs the
-/// surviving slots to the front (each moves down or stays), then a backward pass spreads
-/// them to their new places, the new pairs in between (each survivor moves up or stays:
-/// its new index counts the survivors and new pairs before it, at least its packed
-/// index), so neither pass overwrites a slot it has yet to read.
-pub fn merge(slots: &mut Vec<PairSlot>, chords: &mut Vec<ChordHistory>, keys: &[(u32, u32)]) {
+/// Rebuilds `slots` and the array `chords` alongside them (the chord histories, or
+/// [`NoChord`]s where none are stored) for the sorted `keys`, carrying each surviving pair's
+/// history over (a merge of two sorted lists; no hashing, so the order is fixed). In
+/// place, without a second copy of the slots: a forward pass packs the surviving slots
+/// to the front (each moves down or stays), then a backward pass spreads them to their
+/// new places, the new pairs in between (each survivor moves up or stays: its new index
+/// counts the survivors and new pairs before it, at least its packed index), so neither
+/// pass overwrites a slot it has yet to read.
+pub fn merge<C: Copy + Default>(
+    slots: &mut Vec<PairSlot>,
+    chords: &mut Vec<C>,
+    keys: &[(u32, u32)],
+) {
     let mut kept = 0;
     let mut q = 0;
     for old in 0..slots.len() {
@@ -103,7 +250,7 @@ pub fn merge(slots: &mut Vec<PairSlot>, chords: &mut Vec<ChordHistory>, keys: &[
     chords.reserve_exact(grow);
     // (The survivors, at most `keys.len()`, are at the front: a shorter list cuts none.)
     slots.resize(keys.len(), PairSlot::new(0, 0));
-    chords.resize(keys.len(), ChordHistory::default());
+    chords.resize(keys.len(), C::default());
     for q in (0..keys.len()).rev() {
         let (i, j) = keys[q];
         if kept > 0 && slots[kept - 1].key() == (i, j) {
@@ -112,7 +259,7 @@ pub fn merge(slots: &mut Vec<PairSlot>, chords: &mut Vec<ChordHistory>, keys: &[
             chords[q] = chords[kept];
         } else {
             slots[q] = PairSlot::new(i, j);
-            chords[q] = ChordHistory::default();
+            chords[q] = C::default();
         }
     }
 }
