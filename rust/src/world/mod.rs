@@ -872,6 +872,10 @@ fn evaluate_pairs<const E: bool, H: History, L: PairLaws, R: Rolling>(
 /// chord histories), leaving each pair's force in `out` and, with `E`, its energy
 /// accounting in `energy` (unread without). Returns the first pair found contained, if
 /// any.
+///
+/// On x86-64 CPUs with AVX the loop runs a copy of itself compiled for AVX, the same
+/// IEEE operations (no fused multiply-add), as the serial loop does
+/// (`pairs::evaluate_all`).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // reason: the chunk's arrays, one call site
 fn evaluate_chunk<const E: bool, H: History, L: PairLaws, R: Rolling>(
@@ -881,6 +885,45 @@ fn evaluate_chunk<const E: bool, H: History, L: PairLaws, R: Rolling>(
     springs: &mut [R::Spring],
     out: &mut [PairForce],
     energy: &mut [PairEnergy],
+    cx: &PairContext,
+    model: (L, R),
+) -> Option<usize> {
+    let arrays = (slots, chords, springs, out, energy);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX (detected just above).
+        return unsafe { evaluate_chunk_avx::<E, H, L, R>(base, arrays, cx, model) };
+    }
+    evaluate_chunk_body::<E, H, L, R>(base, arrays, cx, model)
+}
+
+/// A chunk's arrays for [`evaluate_chunk`]: its slots, chord histories, rolling
+/// springs, forces and energy accounting.
+type ChunkArrays<'a, H, S> = (
+    &'a mut [PairSlot],
+    &'a mut [H],
+    &'a mut [S],
+    &'a mut [PairForce],
+    &'a mut [PairEnergy],
+);
+
+/// [`evaluate_chunk_body`] compiled for AVX (see [`evaluate_chunk`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn evaluate_chunk_avx<const E: bool, H: History, L: PairLaws, R: Rolling>(
+    base: usize,
+    arrays: ChunkArrays<H, R::Spring>,
+    cx: &PairContext,
+    model: (L, R),
+) -> Option<usize> {
+    evaluate_chunk_body::<E, H, L, R>(base, arrays, cx, model)
+}
+
+/// The body of [`evaluate_chunk`].
+#[inline(always)]
+fn evaluate_chunk_body<const E: bool, H: History, L: PairLaws, R: Rolling>(
+    base: usize,
+    (slots, chords, springs, out, energy): ChunkArrays<H, R::Spring>,
     cx: &PairContext,
     model: (L, R),
 ) -> Option<usize> {
@@ -976,5 +1019,72 @@ mod tests {
             panic!("a disk")
         };
         assert_eq!(d.center, p.position[0]);
+    }
+
+    /// The chunk loop's AVX copy and its baseline give the same bits: a pile of disks
+    /// and ellipses settling on a floor, its pairs evaluated by both from one state.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx_copy_of_the_chunk_loop_gives_the_same_bits() {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            return;
+        }
+        let list: Vec<ParticleSpec> = (0..60)
+            .map(|k| {
+                let x = Vector::new(0.021 * (k % 10) as Real, 0.011 + 0.02 * (k / 10) as Real);
+                if k % 3 == 0 {
+                    ParticleSpec::ellipse(x, 0.0115, 0.008, 0.1 * k as Real)
+                } else {
+                    ParticleSpec::disk(x, 0.0105)
+                }
+            })
+            .collect();
+        let floor = WallSpec {
+            point: Vector::zeros(),
+            normal: Vector::new(0.0, 1.0),
+            material: 0,
+        };
+        let material = Material::from_row([2000.0, 3.0e4, 1.0e4, 5.0, 5.0, 0.5]);
+        let spec = SceneSpec::new(list, vec![floor], material, 1e-4);
+        let mut world = World::new(&spec, Some(1)).unwrap();
+        world.advance(300).unwrap();
+        let touching = world.pairs.iter().filter(|s| s.touching).count();
+        assert!(touching > 30, "{touching} of {}", world.pairs.len());
+        let run = |w: &World, avx: bool| {
+            let (mut slots, mut chords) = (w.pairs.clone(), w.chords.clone());
+            let ChordsMut::Kept(chords) = chords.arrays_mut() else {
+                panic!("a scene with ellipses keeps its chords")
+            };
+            let mut springs = vec![(); slots.len()];
+            let mut out = vec![PairForce::default(); slots.len()];
+            let cx = PairContext {
+                particles: &w.particles,
+                grains: &w.grains,
+                walls: &w.walls,
+                wall_material: &w.wall_material,
+                laws: &w.laws,
+                materials: w.materials.len(),
+                method: w.contact_method,
+                dt: w.dt,
+                advance: true,
+                drives: None,
+            };
+            let arrays = (
+                &mut slots[..],
+                chords,
+                &mut springs[..],
+                &mut out[..],
+                &mut [][..],
+            );
+            let model = (Linear, NoRolling);
+            let found = if avx {
+                // SAFETY: the CPU supports AVX (tested above).
+                unsafe { evaluate_chunk_avx::<false, _, _, _>(0, arrays, &cx, model) }
+            } else {
+                evaluate_chunk_body::<false, _, _, _>(0, arrays, &cx, model)
+            };
+            format!("{found:?} {slots:?} {out:?}")
+        };
+        assert_eq!(run(&world, true), run(&world, false));
     }
 }
