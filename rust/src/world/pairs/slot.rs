@@ -94,7 +94,7 @@ impl History for NoChord {
 
 /// The chord history of each pair of `World::pairs`, stored only in a scene with an
 /// ellipse (40 bytes a pair that a disk pair never reads or writes): without, every pair
-/// reads the empty history (`ChordHistory::default()`, what a disk pair's always is).
+/// reads the empty history ([`NONE`], `ChordHistory::default()`).
 #[derive(Debug, Clone, Default)]
 pub struct Chords {
     /// One per pair if `kept`, else empty.
@@ -103,9 +103,13 @@ pub struct Chords {
     absent: Vec<NoChord>,
     /// Whether the histories are stored.
     kept: bool,
-    /// The empty history every pair reads when none is stored.
-    none: ChordHistory,
 }
+
+/// The empty history every pair reads when none is stored (a disk pair's always is).
+static NONE: ChordHistory = ChordHistory {
+    chord: [Vector::new(0.0, 0.0); 2],
+    four_crossings: false,
+};
 
 /// The pairs' histories as the pair loop takes them ([`Chords::arrays_mut`]).
 pub enum ChordsMut<'a> {
@@ -169,7 +173,7 @@ impl Index<usize> for Chords {
 
     fn index(&self, q: usize) -> &ChordHistory {
         assert!(q < self.len(), "pair {q} of {}", self.len());
-        self.stored.get(q).unwrap_or(&self.none)
+        self.stored.get(q).unwrap_or(&NONE)
     }
 }
 
@@ -178,7 +182,7 @@ impl<'a> IntoIterator for &'a Chords {
     type IntoIter = Chain<slice::Iter<'a, ChordHistory>, RepeatN<&'a ChordHistory>>;
 
     fn into_iter(self) -> Self::IntoIter {
-        let absent = repeat_n(&self.none, self.absent.len());
+        let absent = repeat_n(&NONE, self.absent.len());
         self.stored.iter().chain(absent)
     }
 }
@@ -267,6 +271,16 @@ pub fn merge<C: Copy + Default>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_scene_without_stored_chords_reads_the_default_history() {
+        let mut chords = Chords::new(false);
+        let mut slots = Vec::new();
+        chords.merge(&mut slots, &[(0, 1), (1, 2)]);
+        assert_eq!(chords.len(), 2);
+        assert_eq!(chords[1], ChordHistory::default());
+        assert!(chords.iter().all(|h| *h == ChordHistory::default()));
+    }
 
     #[test]
     fn merge_keeps_history_of_surviving_pairs() {
