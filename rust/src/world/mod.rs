@@ -916,6 +916,11 @@ fn evaluate_chunk_avx<const E: bool, H: History, L: PairLaws, R: Rolling>(
     cx: &PairContext,
     model: (L, R),
 ) -> Option<usize> {
+    if pairs::lanes::plain::<E, H, L, R>(cx) {
+        let (slots, chords, springs, out, _) = arrays;
+        let keep = |k: usize, _: &PairSlot, f| out[k] = f;
+        return pairs::lanes::blocks::<E, H, L, R>(base, (slots, chords, springs), cx, model, keep);
+    }
     evaluate_chunk_body::<E, H, L, R>(base, arrays, cx, model)
 }
 

@@ -484,6 +484,12 @@ fn evaluate_all_avx<const E: bool, H: History, L: PairLaws, R: Rolling>(
     force: &mut [Vector],
     torque: &mut [Real],
 ) -> Option<usize> {
+    if super::lanes::plain::<E, H, L, R>(cx) {
+        let (slots, chords, springs, _) = pairs;
+        let (force, torque) = zeroed(cx, force, torque);
+        let sum = |_, slot: &PairSlot, f| add_to_grains(force, torque, slot, f);
+        return super::lanes::blocks::<E, H, L, R>(0, (slots, chords, springs), cx, model, sum);
+    }
     evaluate_all_body::<E, H, L, R>(pairs, cx, model, force, torque)
 }
 
@@ -496,11 +502,7 @@ fn evaluate_all_body<const E: bool, H: History, L: PairLaws, R: Rolling>(
     force: &mut [Vector],
     torque: &mut [Real],
 ) -> Option<usize> {
-    let n = cx.particles.len();
-    // Both arrays cut to `n`, so that one test of an index against `n` covers both.
-    let (force, torque) = (&mut force[..n], &mut torque[..n]);
-    force.fill(Vector::zeros());
-    torque.fill(0.0);
+    let (force, torque) = zeroed(cx, force, torque);
     let mut first = None;
     let pairs = slots.iter_mut().zip(chords).zip(springs);
     for (q, ((slot, history), spring)) in pairs.enumerate() {
@@ -510,17 +512,39 @@ fn evaluate_all_body<const E: bool, H: History, L: PairLaws, R: Rolling>(
         if inside {
             contained(&mut first, q);
         }
-        if slot.touching {
-            let (i, j) = (slot.i as usize, slot.j as usize);
-            force[i] -= f.force;
-            torque[i] += f.torque[0];
-            if j < n {
-                force[j] += f.force;
-                torque[j] += f.torque[1];
-            }
-        }
+        add_to_grains(force, torque, slot, f);
     }
     first
+}
+
+/// The grains' sums of force and torque, zeroed and cut to the grains, so that one test
+/// of an index against their length covers both.
+#[inline(always)]
+fn zeroed<'a>(
+    cx: &PairContext,
+    force: &'a mut [Vector],
+    torque: &'a mut [Real],
+) -> (&'a mut [Vector], &'a mut [Real]) {
+    let n = cx.particles.len();
+    let (force, torque) = (&mut force[..n], &mut torque[..n]);
+    force.fill(Vector::zeros());
+    torque.fill(0.0);
+    (force, torque)
+}
+
+/// Adds the force and torques `f` of the pair in `slot`, if it touches, to the grains'
+/// sums (cut to the grains, [`zeroed`]).
+#[inline(always)]
+fn add_to_grains(force: &mut [Vector], torque: &mut [Real], slot: &PairSlot, f: PairForce) {
+    if slot.touching {
+        let (i, j) = (slot.i as usize, slot.j as usize);
+        force[i] -= f.force;
+        torque[i] += f.torque[0];
+        if j < force.len() {
+            force[j] += f.force;
+            torque[j] += f.torque[1];
+        }
+    }
 }
 
 /// The increments of a pair's overlap and of its relative tangential displacement

@@ -26,6 +26,11 @@ pub trait PairLaws: Copy + Sync {
     /// Whether the law is nonlinear (the energy accounting's `PairEnergy::hertz`).
     const HERTZ: bool;
 
+    /// Whether the law is the table's linear spring–dashpot with the predicted
+    /// dashpot rates ([`Linear`] alone), which the four-lane disk kernel computes
+    /// (`pairs::lanes`).
+    const PLAIN: bool = false;
+
     /// The normal spring's energy [J per m of thickness] of `law`, this law at a
     /// contact of overlap `overlap`, when the law is nonlinear (`None`: the linear law's,
     /// which the accounting takes from `law` itself).
@@ -51,6 +56,7 @@ pub struct Linear;
 
 impl PairLaws for Linear {
     const HERTZ: bool = false;
+    const PLAIN: bool = true;
 
     #[inline(always)]
     fn at(

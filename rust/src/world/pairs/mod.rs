@@ -10,6 +10,8 @@ mod dashpot;
 mod evaluate;
 mod grain;
 mod incidence;
+#[cfg(target_arch = "x86_64")]
+pub mod lanes;
 mod laws;
 mod rolling;
 mod slot;
