@@ -2,14 +2,14 @@
 //!
 //! In a scene of disks under the linear law with the predicted dashpot, no rolling
 //! resistance and no energy accounting ([`plain`]), the pair loops on AVX CPUs take
-//! their pairs in blocks of four consecutive slots. A block of four pairs of two grains
-//! (no wall, no periodic image) is evaluated in the lanes ([`four`]): each lane runs,
+//! their pairs in blocks of four consecutive slots. The pairs of two grains (no wall,
+//! no periodic image) of a block are evaluated in the lanes ([`four`]): each lane runs,
 //! operation for operation, what the scalar path (`evaluate`: `disk_disk_levers`, then
 //! `respond` with `LinearDashpot::force`) runs for its pair, each branch taken as a
 //! blend of both sides, so that every lane gives the scalar path's bits (AVX has no
 //! fused multiply-add, and its square roots and divisions are correctly rounded, as the
-//! scalar ones are). A block with a wall, an image or a pair found contained goes pair by
-//! pair through the scalar path. Either way the loop hands each pair's force on in pair
+//! scalar ones are). A pair with a wall or across a periodic seam takes the scalar path
+//! beside the lanes; a block with a pair found contained goes pair by pair through it. Either way the loop hands each pair's force on in pair
 //! order (`done`), so the sums onto the grains are the serial loop's, term for term.
 
 use super::evaluate::{contained, evaluate};
@@ -58,7 +58,12 @@ pub fn blocks<const E: bool, H: History, L: PairLaws, R: Rolling>(
     for block in &mut blocks {
         let block: &mut [PairSlot; 4] = block.try_into().expect("a block of four");
         match four(block, cx, single.as_ref()) {
-            Some(forces) => {
+            Some((mut forces, others)) => {
+                for (lane, f) in forces.iter_mut().enumerate() {
+                    if others >> lane & 1 != 0 {
+                        *f = scalar(k + lane, &mut block[lane], &mut first);
+                    }
+                }
                 for (lane, f) in forces.into_iter().enumerate() {
                     done(k + lane, &block[lane], f);
                 }
@@ -162,25 +167,31 @@ fn array(v: __m256d) -> [f64; 4] {
     a
 }
 
-/// Evaluates the four pairs of `block` in the lanes, as `evaluate` does each (module
-/// docs), leaving each touching pair's force and history in its slot and releasing
-/// those that no longer touch; `single` is the law of a scene of one material. Returns
-/// the pairs' forces (zero where a pair does not touch), or `None`, with nothing
-/// written, if a pair is with a wall or across a periodic seam, or is found contained:
-/// the block then goes through the scalar path.
+/// Evaluates the pairs of two grains in `block` in the lanes, as `evaluate` does each
+/// (module docs), leaving each touching pair's force and history in its slot and
+/// releasing those that no longer touch; `single` is the law of a scene of one
+/// material. Returns the pairs' forces (zero where a pair does not touch) and the
+/// lanes left to the scalar path (bit `k` for pair `k`: a pair with a wall or across a
+/// periodic seam, nothing computed or written), or `None`, with nothing written, if a
+/// pair is found contained: the whole block then goes through the scalar path.
 #[inline]
 #[target_feature(enable = "avx")]
 fn four(
     block: &mut [PairSlot; 4],
     cx: &PairContext,
     single: Option<&Law>,
-) -> Option<[PairForce; 4]> {
+) -> Option<([PairForce; 4], i32)> {
     let (n, grains) = (cx.particles.len(), cx.grains);
-    if block.iter().any(|s| s.j as usize >= n || s.image != 0) {
-        return None;
-    }
+    let others = (0..4).fold(0, |m, k| {
+        let s = &block[k];
+        m | (((s.j as usize >= n) | (s.image != 0)) as i32) << k
+    });
     let gi = block.each_ref().map(|s| &grains[s.i as usize]);
-    let gj = block.each_ref().map(|s| &grains[s.j as usize]);
+    // A lane left to the scalar path reads its first grain twice (and is not used).
+    let gj = block.each_ref().map(|s| match s.j as usize {
+        j if j < n => &grains[j],
+        _ => &grains[s.i as usize],
+    });
     let gathered;
     let law = match single {
         Some(law) => law,
@@ -213,7 +224,7 @@ fn four(
     let small = _mm256_blendv_pd(r_j, r_i, i_smaller);
     let large = _mm256_blendv_pd(r_i, r_j, i_smaller);
     let inside = _mm256_cmp_pd::<_CMP_LE_OQ>(add(dist, small), large);
-    if _mm256_movemask_pd(_mm256_andnot_pd(separated, inside)) != 0 {
+    if _mm256_movemask_pd(_mm256_andnot_pd(separated, inside)) & !others != 0 {
         return None;
     }
     let inverse2 = div(_mm256_set1_pd(1.0), dist2);
@@ -318,6 +329,9 @@ fn four(
     let spring = array(spring);
     let mut forces = [PairForce::default(); 4];
     for (k, slot) in block.iter_mut().enumerate() {
+        if others >> k & 1 != 0 {
+            continue;
+        }
         if separated >> k & 1 != 0 {
             if slot.touching {
                 slot.release();
@@ -336,7 +350,7 @@ fn four(
             torque: [t_i[k], t_j[k]],
         };
     }
-    Some(forces)
+    Some((forces, others))
 }
 
 #[cfg(test)]
