@@ -57,22 +57,12 @@ pub fn blocks<const E: bool, H: History, L: PairLaws, R: Rolling>(
     let mut k = 0;
     for block in &mut blocks {
         let block: &mut [PairSlot; 4] = block.try_into().expect("a block of four");
-        match four(block, cx, single.as_ref()) {
-            Some((mut forces, others)) => {
-                for (lane, f) in forces.iter_mut().enumerate() {
-                    if others >> lane & 1 != 0 {
-                        *f = scalar(k + lane, &mut block[lane], &mut first);
-                    }
-                }
-                for (lane, f) in forces.into_iter().enumerate() {
-                    done(k + lane, &block[lane], f);
-                }
-            }
-            None => {
-                for (lane, slot) in block.iter_mut().enumerate() {
-                    let f = scalar(k + lane, slot, &mut first);
-                    done(k + lane, slot, f);
-                }
+        let mut other = |lane: usize, slot: &mut PairSlot| scalar(k + lane, slot, &mut first);
+        let mut take = |lane: usize, slot: &PairSlot, f| done(k + lane, slot, f);
+        if !four(block, cx, single.as_ref(), &mut other, &mut take) {
+            for (lane, slot) in block.iter_mut().enumerate() {
+                let f = scalar(k + lane, slot, &mut first);
+                done(k + lane, slot, f);
             }
         }
         k += 4;
@@ -170,17 +160,20 @@ fn array(v: __m256d) -> [f64; 4] {
 /// Evaluates the pairs of two grains in `block` in the lanes, as `evaluate` does each
 /// (module docs), leaving each touching pair's force and history in its slot and
 /// releasing those that no longer touch; `single` is the law of a scene of one
-/// material. Returns the pairs' forces (zero where a pair does not touch) and the
-/// lanes left to the scalar path (bit `k` for pair `k`: a pair with a wall or across a
-/// periodic seam, nothing computed or written), or `None`, with nothing written, if a
-/// pair is found contained: the whole block then goes through the scalar path.
+/// material. The other pairs of the block (with a wall or across a periodic seam) go
+/// to `other` (the scalar path: lane, slot, giving the force). Each pair's lane, slot
+/// and force (zero where it does not touch) then go to `done`, in order. Returns false,
+/// with nothing written or handed on, if a pair is found contained: the whole block
+/// then goes through the scalar path.
 #[inline]
 #[target_feature(enable = "avx")]
 fn four(
     block: &mut [PairSlot; 4],
     cx: &PairContext,
     single: Option<&Law>,
-) -> Option<([PairForce; 4], i32)> {
+    other: &mut impl FnMut(usize, &mut PairSlot) -> PairForce,
+    done: &mut impl FnMut(usize, &PairSlot, PairForce),
+) -> bool {
     let (n, grains) = (cx.particles.len(), cx.grains);
     let others = (0..4).fold(0, |m, k| {
         let s = &block[k];
@@ -225,7 +218,7 @@ fn four(
     let large = _mm256_blendv_pd(r_i, r_j, i_smaller);
     let inside = _mm256_cmp_pd::<_CMP_LE_OQ>(add(dist, small), large);
     if _mm256_movemask_pd(_mm256_andnot_pd(separated, inside)) & !others != 0 {
-        return None;
+        return false;
     }
     let inverse2 = div(_mm256_set1_pd(1.0), dist2);
     let half = _mm256_set1_pd(0.5);
@@ -327,30 +320,30 @@ fn four(
         array(point.y),
     );
     let spring = array(spring);
-    let mut forces = [PairForce::default(); 4];
     for (k, slot) in block.iter_mut().enumerate() {
-        if others >> k & 1 != 0 {
-            continue;
-        }
-        if separated >> k & 1 != 0 {
+        let f = if others >> k & 1 != 0 {
+            other(k, slot)
+        } else if separated >> k & 1 != 0 {
             if slot.touching {
                 slot.release();
             }
-            continue;
-        }
-        let f = Vector::new(fx[k], fy[k]);
-        slot.force = f;
-        slot.normal = Vector::new(nx[k], ny[k]);
-        slot.point = Vector::new(px[k], py[k]);
-        slot.touching = true;
-        slot.sliding = sliding >> k & 1 != 0;
-        slot.tangential_spring = spring[k];
-        forces[k] = PairForce {
-            force: f,
-            torque: [t_i[k], t_j[k]],
+            PairForce::default()
+        } else {
+            let force = Vector::new(fx[k], fy[k]);
+            slot.force = force;
+            slot.normal = Vector::new(nx[k], ny[k]);
+            slot.point = Vector::new(px[k], py[k]);
+            slot.touching = true;
+            slot.sliding = sliding >> k & 1 != 0;
+            slot.tangential_spring = spring[k];
+            PairForce {
+                force,
+                torque: [t_i[k], t_j[k]],
+            }
         };
+        done(k, slot, f);
     }
-    Some((forces, others))
+    true
 }
 
 #[cfg(test)]
