@@ -9,8 +9,9 @@
 //! blend of both sides, so that every lane gives the scalar path's bits (AVX has no
 //! fused multiply-add, and its square roots and divisions are correctly rounded, as the
 //! scalar ones are). A pair with a wall or across a periodic seam takes the scalar path
-//! beside the lanes; a block with a pair found contained goes pair by pair through it. Either way the loop hands each pair's force on in pair
-//! order (`done`), so the sums onto the grains are the serial loop's, term for term.
+//! beside the lanes; a block with a pair found contained goes pair by pair through it.
+//! Either way the loop hands each pair's force on in pair order (`done`), so the sums
+//! onto the grains are the serial loop's, term for term.
 
 use super::evaluate::{contained, evaluate};
 use super::{History, PairContext, PairForce, PairLaws, PairSlot, Rolling};
@@ -393,7 +394,7 @@ mod tests {
         let mut world = World::new(&spec, Some(1)).unwrap();
         world.advance(300).unwrap();
         for g in &mut world.grains {
-            g.position += Vector::new(uniform(), uniform()) * 4e-4;
+            g.position += Vector::new(uniform(), uniform()) * 8e-4;
             g.predicted += Vector::new(uniform(), uniform()) * 0.05;
             g.predicted_omega += 10.0 * uniform();
         }
@@ -404,8 +405,8 @@ mod tests {
     }
 
     /// The pairs of `w` evaluated in the lanes (`lanes`) or pair by pair by `evaluate`:
-    /// the pair found contained, the slots and the forces.
-    fn run(w: &World, lanes: bool) -> String {
+    /// the pair found contained, the slots and the forces, and the slots.
+    fn run(w: &World, lanes: bool) -> (String, Vec<PairSlot>) {
         let mut slots = w.pairs.clone();
         let (mut chords, mut springs) = (vec![NoChord; slots.len()], vec![(); slots.len()]);
         let mut out = vec![PairForce::default(); slots.len()];
@@ -440,7 +441,7 @@ mod tests {
             }
             first
         };
-        format!("{found:?} {slots:?} {out:?}")
+        (format!("{found:?} {slots:?} {out:?}"), slots)
     }
 
     /// The four-lane kernel gives the scalar path's bits, in blocks of two grains and in
@@ -454,33 +455,12 @@ mod tests {
         }
         for (materials, inside) in [(1, false), (2, false), (2, true)] {
             let w = jostled(materials, inside);
-            let before = w.pairs.clone();
-            let (lanes, scalar) = (run(&w, true), run(&w, false));
+            let ((lanes, after), (scalar, _)) = (run(&w, true), run(&w, false));
             assert_eq!(lanes, scalar, "{materials} materials, contained {inside}");
             assert_eq!(lanes.starts_with("Some"), inside);
             // Every kind of lane and block is there.
-            let mut after = w.pairs.clone();
-            let mut chords = vec![NoChord; after.len()];
-            let mut springs = vec![(); after.len()];
-            let cx = PairContext {
-                particles: &w.particles,
-                grains: &w.grains,
-                walls: &w.walls,
-                wall_material: &w.wall_material,
-                laws: &w.laws,
-                materials: w.materials.len(),
-                method: w.contact_method,
-                dt: w.dt,
-                advance: true,
-                drives: None,
-            };
-            let arrays = (&mut after[..], &mut chords[..], &mut springs[..]);
-            // SAFETY: the CPU supports AVX (tested above).
-            unsafe {
-                blocks::<false, NoChord, _, _>(0, arrays, &cx, (Linear, NoRolling), |_, _, _| ())
-            };
             let count = |f: &dyn Fn(&PairSlot, &PairSlot) -> bool| {
-                before.iter().zip(&after).filter(|(b, a)| f(b, a)).count()
+                w.pairs.iter().zip(&after).filter(|(b, a)| f(b, a)).count()
             };
             let n = w.particles.len() as u32;
             assert!(count(&|b, a| b.touching && a.touching) > 30);
