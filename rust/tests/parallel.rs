@@ -18,6 +18,10 @@ fn bits(w: &World) -> Vec<u64> {
             p.velocity[k].x,
             p.velocity[k].y,
             p.omega[k],
+            // The contact sums: the serial pair loop's, or gathered from the pairs.
+            p.force[k].x,
+            p.force[k].y,
+            p.torque[k],
         ]);
     }
     for s in &w.pairs {

@@ -36,8 +36,9 @@ fn part<T>(s: &[T], base: usize, len: usize) -> &[T] {
 pub enum Forces<'a> {
     /// Already summed into `Particles::force` and `torque` (the serial pair loop).
     Summed,
-    /// Summed here per grain from each pair's force, in pair order (`Incidence::sum`),
-    /// `Particles::force` and `torque` left as they were.
+    /// Summed here per grain from each pair's force, in pair order, into
+    /// `Particles::force` and `torque` (`Incidence::sums`, each chunk of grains before
+    /// its kick).
     Gather(&'a [PairForce], &'a Incidence),
 }
 
@@ -167,11 +168,12 @@ pub fn pass(
     exec: &Executor,
 ) -> (Option<usize>, bool) {
     let n = p.len();
-    let (force, torque) = (&p.force, &p.torque);
     let (inverse_mass, inverse_inertia) = (&p.inverse_mass, &p.inverse_inertia);
     let (shape, bonded) = (&p.shape, &p.bonded);
     let ellipses = p.any_ellipse;
     let body = |base: usize,
+                force: &mut [Vector],
+                torque: &mut [Real],
                 acceleration: &mut [Vector],
                 angular_acceleration: &mut [Real],
                 velocity: &mut [Vector],
@@ -198,7 +200,14 @@ pub fn pass(
             base,
         };
         let drift = drift.map(|d| (d.dt, part(d.since, base, len), d.limit));
-        let sums = (part(force, base, len), part(torque, base, len));
+        if let Some(Kick {
+            forces: Forces::Gather(pair_forces, incidence),
+            ..
+        }) = kick
+        {
+            incidence.sums(pair_forces, base, force, torque);
+        }
+        let sums = (&force[..len], &torque[..len]);
         // One loop for each medium, compiled with the medium known.
         let (not_finite, moved) = match liquid {
             None => {
@@ -215,6 +224,8 @@ pub fn pass(
             exec,
             n,
             (
+                p.force,
+                p.torque,
                 p.acceleration,
                 p.angular_acceleration,
                 p.velocity,
@@ -225,6 +236,8 @@ pub fn pass(
                 grains
             ),
             |base,
+             f: Vector,
+             t: Real,
              a: Vector,
              al: Real,
              v: Vector,
@@ -232,7 +245,7 @@ pub fn pass(
              x: Vector,
              th: Real,
              e: Ellipse,
-             g: Grain| body(base, a, al, v, w, x, th, e, g),
+             g: Grain| body(base, f, t, a, al, v, w, x, th, e, g),
             |(a, m): (Option<usize>, bool), (b, o)| (a.or(b), m | o)
         )
     } else {
@@ -240,6 +253,8 @@ pub fn pass(
             exec,
             n,
             (
+                p.force,
+                p.torque,
                 p.acceleration,
                 p.angular_acceleration,
                 p.velocity,
@@ -248,9 +263,16 @@ pub fn pass(
                 p.angle,
                 grains
             ),
-            |base, a: Vector, al: Real, v: Vector, w: Real, x: Vector, th: Real, g: Grain| {
-                body(base, a, al, v, w, x, th, &mut [], g)
-            },
+            |base,
+             f: Vector,
+             t: Real,
+             a: Vector,
+             al: Real,
+             v: Vector,
+             w: Real,
+             x: Vector,
+             th: Real,
+             g: Grain| { body(base, f, t, a, al, v, w, x, th, &mut [], g) },
             |(a, m): (Option<usize>, bool), (b, o)| (a.or(b), m | o)
         )
     }
@@ -285,9 +307,9 @@ type ChunkKick<S> = Option<(S, Real)>;
 type ChunkDrift<'a> = Option<(Real, &'a [Vector], Real)>;
 
 impl GrainChunk<'_> {
-    /// The chunk's kick and drift in `medium`, one loop for each source of the sums
-    /// (the chunk's part of `Particles::force` and `torque` in `summed`), compiled with
-    /// the source known.
+    /// The chunk's kick and drift in `medium`, the sums read from the chunk's part of
+    /// `Particles::force` and `torque` (`summed`, gathered there first when the pairs
+    /// left their forces apart, `Forces::Gather`).
     #[inline(always)]
     fn sweep<M: Medium>(
         &mut self,
@@ -296,20 +318,13 @@ impl GrainChunk<'_> {
         drift: ChunkDrift,
         medium: M,
     ) -> (Option<usize>, bool) {
-        let base = self.base;
         match kick {
             None => self.each(None::<(fn(usize) -> (Vector, Real), _)>, drift, medium),
-            Some(Kick { forces, dt, .. }) => match forces {
-                Forces::Summed => {
-                    let (force, torque) = summed;
-                    let sums = |k: usize| (force[k], torque[k]);
-                    self.each(Some((sums, 0.5 * dt)), drift, medium)
-                }
-                Forces::Gather(pair_forces, incidence) => {
-                    let sums = |k| incidence.sum(pair_forces, base + k);
-                    self.each(Some((sums, 0.5 * dt)), drift, medium)
-                }
-            },
+            Some(Kick { dt, .. }) => {
+                let (force, torque) = summed;
+                let sums = |k: usize| (force[k], torque[k]);
+                self.each(Some((sums, 0.5 * dt)), drift, medium)
+            }
         }
     }
 

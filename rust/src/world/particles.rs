@@ -38,10 +38,11 @@ pub struct Particles {
     pub acceleration: Vec<Vector>,
     /// Angular accelerations [rad/s^2].
     pub angular_acceleration: Vec<Real>,
-    /// Contact force sums [N] (scratch of a serial step; a parallel step sums each
-    /// grain's forces in its kick, `integrate::Forces::Gather`, and leaves these be).
+    /// Contact force sums [N], the step's scratch: summed by the serial pair loop, or in
+    /// a parallel step gathered from the pairs' forces before each chunk's kick
+    /// (`integrate::Forces::Gather`).
     pub force: Vec<Vector>,
-    /// Contact torque sums [N m] (scratch of a serial step, as `force`).
+    /// Contact torque sums [N m] (the step's scratch, as `force`).
     pub torque: Vec<Real>,
     /// Mass [kg]: areal density times area.
     pub mass: Vec<Real>,

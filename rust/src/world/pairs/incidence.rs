@@ -61,25 +61,46 @@ impl Incidence {
         }
     }
 
-    /// The contact force and torque on grain `k` summed from the pairs' `forces` in
-    /// pair order. Every pair is added without a test: one that does not touch gives
-    /// zeros, and adding a zero leaves the sum bit for bit as [`evaluate_all`] has it
-    /// (a sum that starts at +0 never becomes -0, and `x + 0 = x` otherwise).
-    // NOTE: inlined into the kick's loop, which otherwise calls it per grain and
-    // reloads the list's fields each time.
-    #[inline(always)]
-    pub fn sum(&self, forces: &[PairForce], k: usize) -> (Vector, Real) {
-        let (mut force, mut torque) = (Vector::zeros(), 0.0);
-        let columns = self.start[k] as usize..self.start[k + 1] as usize;
-        for &q in &self.columns[columns] {
-            let f = &forces[q as usize];
-            force += f.force;
-            torque += f.torque[1];
+    /// The contact force and torque on each grain of `base..base + force.len()`, summed
+    /// from the pairs' `forces` in pair order into `force` and `torque` (the grains'
+    /// chunks of the sums): `+force` and `torque[1]` of each pair the grain is the `j`
+    /// of, then `-force` and `torque[0]` of each pair it is the `i` of. Every pair is
+    /// added without a test: one that does not touch gives zeros, and adding a zero
+    /// leaves the sum bit for bit as [`evaluate_all`] has it (a sum that starts at +0
+    /// never becomes -0, and `x + 0 = x` otherwise).
+    ///
+    /// NOTE: one loop over the chunk's grains before its kick, not a sum per grain in
+    /// the kick's loop: here the lists' bounds run through registers from one grain to
+    /// the next, where the kick's loop, short of registers, reloaded the lists' fields
+    /// for each grain.
+    ///
+    /// [`evaluate_all`]: super::evaluate_all
+    pub fn sums(
+        &self,
+        forces: &[PairForce],
+        base: usize,
+        force: &mut [Vector],
+        torque: &mut [Real],
+    ) {
+        let len = force.len();
+        let torque = &mut torque[..len];
+        let (start, rows) = (
+            &self.start[base..=base + len],
+            &self.rows[base..=base + len],
+        );
+        for k in 0..len {
+            let (mut sum, mut moment) = (Vector::zeros(), 0.0);
+            for &q in &self.columns[start[k] as usize..start[k + 1] as usize] {
+                let f = &forces[q as usize];
+                sum += f.force;
+                moment += f.torque[1];
+            }
+            for f in &forces[rows[k] as usize..rows[k + 1] as usize] {
+                sum -= f.force;
+                moment += f.torque[0];
+            }
+            force[k] = sum;
+            torque[k] = moment;
         }
-        for f in &forces[self.rows[k] as usize..self.rows[k + 1] as usize] {
-            force -= f.force;
-            torque += f.torque[0];
-        }
-        (force, torque)
     }
 }
