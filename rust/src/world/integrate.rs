@@ -92,6 +92,13 @@ pub trait Medium: Copy {
         axis: Vector,
         closing: bool,
     ) -> (Vector, Real);
+
+    /// The uniform field of a dry scene, `None` in a liquid: the pass takes four disks
+    /// at a time only in a dry scene ([`GrainChunk::grains_lanes`]).
+    #[inline(always)]
+    fn dry_field(&self) -> Option<Vector> {
+        None
+    }
 }
 
 /// A dry scene: the uniform field (gravity minus the base acceleration), a plain kick.
@@ -99,6 +106,11 @@ pub trait Medium: Copy {
 pub struct Dry(pub Vector);
 
 impl Medium for Dry {
+    #[inline(always)]
+    fn dry_field(&self) -> Option<Vector> {
+        Some(self.0)
+    }
+
     #[inline(always)]
     fn accelerations(
         &self,
@@ -381,7 +393,74 @@ impl GrainChunk<'_> {
         drift: ChunkDrift,
         medium: M,
     ) -> (Option<usize>, bool) {
+        if let (Some(field), Some(kick), Some(drift)) = (medium.dry_field(), &kick, drift) {
+            if !self.ellipses {
+                return self.grains_lanes(kick, drift, field);
+            }
+        }
         self.grains_body(kick, drift, medium)
+    }
+
+    /// [`GrainChunk::grains_body`] with both the kick and the drift, in a dry scene of
+    /// disks (in `field`), four free grains at a time in the lanes of AVX registers
+    /// ([`four_grains`]), each lane the body's operations for its grain in the same order,
+    /// so the same bits. A block of four with a bonded grain or a grain whose state is
+    /// not finite after the kick, and the last grains short of four, go through
+    /// the body itself.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn grains_lanes<S: Fn(usize) -> (Vector, Real)>(
+        &mut self,
+        (sums, half): &(S, Real),
+        (dt, since, limit): (Real, &[Vector], Real),
+        field: Vector,
+    ) -> (Option<usize>, bool) {
+        let len = self.velocity.len();
+        let (mut first, mut moved) = (None, false);
+        let mut k = 0;
+        while k < len {
+            let m = (len - k).min(4);
+            let taken = (m == 4)
+                .then(|| four_grains(self, k, (sums, *half), (dt, since, limit), field))
+                .flatten();
+            match taken {
+                Some(far) => moved |= far,
+                None => {
+                    let mut part = self.part(k, m);
+                    let kick = Some((|q| sums(k + q), *half));
+                    let drift = Some((dt, &since[k..k + m], limit));
+                    let (found, far) = part.grains_body(kick, drift, Dry(field));
+                    if let Some(q) = found {
+                        first.get_or_insert(k + q);
+                    }
+                    moved |= far;
+                }
+            }
+            k += m;
+        }
+        (first, moved)
+    }
+
+    /// Grains `k..k + m` of the chunk, as a chunk of their own (in a scene without
+    /// ellipses).
+    fn part(&mut self, k: usize, m: usize) -> GrainChunk<'_> {
+        let r = k..k + m;
+        GrainChunk {
+            acceleration: &mut self.acceleration[r.clone()],
+            angular_acceleration: &mut self.angular_acceleration[r.clone()],
+            velocity: &mut self.velocity[r.clone()],
+            omega: &mut self.omega[r.clone()],
+            position: &mut self.position[r.clone()],
+            angle: &mut self.angle[r.clone()],
+            ellipse: &mut [],
+            grains: &mut self.grains[r.clone()],
+            inverse_mass: &self.inverse_mass[r.clone()],
+            inverse_inertia: &self.inverse_inertia[r.clone()],
+            shape: &self.shape[r.clone()],
+            bonded: &self.bonded[r],
+            ellipses: false,
+            base: self.base + k,
+        }
     }
 
     /// The body of [`GrainChunk::grains`].
@@ -463,6 +542,125 @@ impl GrainChunk<'_> {
     }
 }
 
+/// Kicks and drifts the four free disks `k..k + 4` of `c` in the lanes and packs them
+/// (see [`GrainChunk::grains_lanes`]), as the body does each: the kick's accelerations
+/// `force / m + field` and `torque / I` from `sums` and its half step, the drift's
+/// second half kick, the step and the test against `since` and `limit`. Returns whether
+/// a grain moved past the limit, or `None`, with nothing written, if a grain is bonded
+/// or its state is not finite after the kick.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+#[target_feature(enable = "avx")]
+fn four_grains<S: Fn(usize) -> (Vector, Real)>(
+    c: &mut GrainChunk,
+    k: usize,
+    (sums, half): (&S, Real),
+    (dt, since, limit): (Real, &[Vector], Real),
+    field: Vector,
+) -> Option<bool> {
+    use std::arch::x86_64::*;
+    let r = k..k + 4;
+    if c.bonded[r.clone()].iter().any(|&b| b) {
+        return None;
+    }
+    let (add, sub, mul) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
+    // Four consecutive `Vector`s (or `f64`s) of an array, x and y in a register each.
+    let pairs = |v: &[Vector]| {
+        let v = &v[..4];
+        // SAFETY: four `Vector`s are eight contiguous `f64`s.
+        let (a, b) = unsafe {
+            let p = v.as_ptr() as *const f64;
+            (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(4)))
+        };
+        // [x0 y0 x2 y2] and [x1 y1 x3 y3], then the x's and the y's.
+        let (even, odd) = (
+            _mm256_permute2f128_pd::<0x20>(a, b),
+            _mm256_permute2f128_pd::<0x31>(a, b),
+        );
+        (_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd))
+    };
+    let scalars = |v: &[Real]| {
+        let v = &v[..4];
+        // SAFETY: four contiguous `f64`s.
+        unsafe { _mm256_loadu_pd(v.as_ptr()) }
+    };
+    // The x's and y's back as four `Vector`s (lane `q` at `[q]`), in order in memory.
+    let vectors = |(x, y): (__m256d, __m256d)| {
+        let (even, odd) = (_mm256_unpacklo_pd(x, y), _mm256_unpackhi_pd(x, y));
+        let mut out = [Vector::zeros(); 4];
+        // SAFETY: four `Vector`s are eight contiguous `f64`s.
+        unsafe {
+            let p = out.as_mut_ptr() as *mut f64;
+            _mm256_storeu_pd(p, _mm256_permute2f128_pd::<0x20>(even, odd));
+            _mm256_storeu_pd(p.add(4), _mm256_permute2f128_pd::<0x31>(even, odd));
+        }
+        out
+    };
+    let array = |v: __m256d| {
+        let mut out = [0.0; 4];
+        // SAFETY: `out` holds four `f64`s.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), v) };
+        out
+    };
+    let sums: [(Vector, Real); 4] = std::array::from_fn(|q| sums(k + q));
+    let f = pairs(&sums.map(|s| s.0));
+    let t = _mm256_set_pd(sums[3].1, sums[2].1, sums[1].1, sums[0].1);
+    let (inverse_mass, inverse_inertia) = (
+        scalars(&c.inverse_mass[r.clone()]),
+        scalars(&c.inverse_inertia[r.clone()]),
+    );
+    // `Dry::accelerations` and the kick's `Dry::kick`.
+    let a = (
+        add(mul(f.0, inverse_mass), _mm256_set1_pd(field.x)),
+        add(mul(f.1, inverse_mass), _mm256_set1_pd(field.y)),
+    );
+    let alpha = mul(t, inverse_inertia);
+    let (v, w) = (pairs(&c.velocity[r.clone()]), scalars(&c.omega[r.clone()]));
+    let h = _mm256_set1_pd(half);
+    let v = (add(v.0, mul(a.0, h)), add(v.1, mul(a.1, h)));
+    let w = add(w, mul(alpha, h));
+    // The finiteness test of the body: `x - x` is 0 for a finite `x`, NaN otherwise.
+    let (x, th) = (pairs(&c.position[r.clone()]), scalars(&c.angle[r.clone()]));
+    let check = (
+        add(sub(x.0, x.0), sub(v.0, v.0)),
+        add(sub(x.1, x.1), sub(v.1, v.1)),
+    );
+    let check = add(add(add(check.0, check.1), sub(th, th)), sub(w, w));
+    if _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_NEQ_UQ>(check, _mm256_setzero_pd())) != 0 {
+        return None;
+    }
+    // The drift.
+    let h = _mm256_set1_pd(0.5 * dt);
+    let v = (add(v.0, mul(a.0, h)), add(v.1, mul(a.1, h)));
+    let w = add(w, mul(alpha, h));
+    let step = _mm256_set1_pd(dt);
+    let x = (add(x.0, mul(v.0, step)), add(x.1, mul(v.1, step)));
+    let th = add(th, mul(w, step));
+    let s = pairs(&since[r.clone()]);
+    let d = (sub(x.0, s.0), sub(x.1, s.1));
+    let far = _mm256_cmp_pd::<_CMP_GT_OQ>(add(mul(d.0, d.0), mul(d.1, d.1)), _mm256_set1_pd(limit));
+    // `Grain::moved`: the predicted velocities, by the drift's half step.
+    let predicted = (add(v.0, mul(a.0, h)), add(v.1, mul(a.1, h)));
+    let predicted_omega = add(w, mul(alpha, h));
+    let (a, v, x, predicted) = (vectors(a), vectors(v), vectors(x), vectors(predicted));
+    let (alpha, w, th, predicted_omega) =
+        (array(alpha), array(w), array(th), array(predicted_omega));
+    c.acceleration[r.clone()].copy_from_slice(&a);
+    c.angular_acceleration[r.clone()].copy_from_slice(&alpha);
+    c.velocity[r.clone()].copy_from_slice(&v);
+    c.omega[r.clone()].copy_from_slice(&w);
+    c.position[r.clone()].copy_from_slice(&x);
+    c.angle[r.clone()].copy_from_slice(&th);
+    for (q, g) in c.grains[r].iter_mut().enumerate() {
+        g.position = x[q];
+        g.velocity = v[q];
+        g.predicted = predicted[q];
+        g.omega = w[q];
+        g.predicted_omega = predicted_omega[q];
+    }
+    Some(_mm256_movemask_pd(far) != 0)
+}
+
 #[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use super::*;
@@ -470,74 +668,84 @@ mod tests {
     use crate::world::spec::{ParticleSpec, SceneSpec};
 
     /// The pass's AVX copy and its baseline give the same bits: disks and ellipses, one
-    /// bonded, each kicked and drifted from arbitrary forces and velocities.
+    /// bonded, each kicked and drifted from arbitrary forces and velocities; and disks
+    /// alone (the AVX copy's four-grain lanes), one bonded, some past the drift's
+    /// limit, with and without a grain whose force is not finite.
     #[test]
     fn the_avx_copy_of_the_pass_gives_the_same_bits() {
         if !std::arch::is_x86_feature_detected!("avx") {
             return;
         }
-        let mut seed = 7u64;
-        let mut uniform = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as Real / (1u64 << 53) as Real - 0.5
-        };
-        let list: Vec<ParticleSpec> = (0..40)
-            .map(|k| {
-                let x = Vector::new(0.03 * k as Real, 0.01 * uniform());
-                let mut s = if k % 3 == 0 {
-                    ParticleSpec::ellipse(x, 0.012, 0.008, uniform())
-                } else {
-                    ParticleSpec::disk(x, 0.01)
+        for (ellipses, broken) in [(true, None), (false, None), (false, Some(13))] {
+            let mut seed = 7u64;
+            let mut uniform = move || {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (seed >> 11) as Real / (1u64 << 53) as Real - 0.5
+            };
+            let list: Vec<ParticleSpec> = (0..42)
+                .map(|k| {
+                    let x = Vector::new(0.03 * k as Real, 0.01 * uniform());
+                    let mut s = if ellipses && k % 3 == 0 {
+                        ParticleSpec::ellipse(x, 0.012, 0.008, uniform())
+                    } else {
+                        ParticleSpec::disk(x, 0.01)
+                    };
+                    s.velocity = Vector::new(uniform(), uniform());
+                    s.omega = 10.0 * uniform();
+                    s.bonded = k == 5;
+                    s
+                })
+                .collect();
+            let m = Material::from_row([2000.0, 3e4, 1e4, 5.0, 5.0, 0.5]);
+            let mut p = Particles::from_spec(&SceneSpec::new(list, vec![], m, 1e-4));
+            for k in 0..p.len() {
+                p.force[k] = Vector::new(uniform(), uniform());
+                p.torque[k] = 1e-3 * uniform();
+                p.acceleration[k] = Vector::new(uniform(), uniform());
+                p.angular_acceleration[k] = 100.0 * uniform();
+            }
+            if let Some(k) = broken {
+                p.force[k].x = Real::NAN;
+            }
+            let since = p.position.clone();
+            let run = |mut p: Particles, avx: bool| {
+                let mut grains = vec![Grain::default(); p.len()];
+                let (force, torque) = (p.force.clone(), p.torque.clone());
+                let (n, ellipses) = (p.len(), p.any_ellipse);
+                let mut chunk = GrainChunk {
+                    acceleration: &mut p.acceleration,
+                    angular_acceleration: &mut p.angular_acceleration,
+                    velocity: &mut p.velocity,
+                    omega: &mut p.omega,
+                    position: &mut p.position,
+                    angle: &mut p.angle,
+                    ellipse: &mut p.ellipse,
+                    grains: &mut grains,
+                    inverse_mass: &p.inverse_mass,
+                    inverse_inertia: &p.inverse_inertia,
+                    shape: &p.shape,
+                    bonded: &p.bonded,
+                    ellipses,
+                    base: 0,
                 };
-                s.velocity = Vector::new(uniform(), uniform());
-                s.omega = 10.0 * uniform();
-                s.bonded = k == 5;
-                s
-            })
-            .collect();
-        let m = Material::from_row([2000.0, 3e4, 1e4, 5.0, 5.0, 0.5]);
-        let mut p = Particles::from_spec(&SceneSpec::new(list, vec![], m, 1e-4));
-        for k in 0..p.len() {
-            p.force[k] = Vector::new(uniform(), uniform());
-            p.torque[k] = 1e-3 * uniform();
-            p.acceleration[k] = Vector::new(uniform(), uniform());
-            p.angular_acceleration[k] = 100.0 * uniform();
+                let sums = |k: usize| (force[k], torque[k]);
+                let kick = Some((sums, 0.5e-4));
+                let drift = Some((1e-4, &since[..n], 2.5e-9));
+                let medium = Dry(Vector::new(0.3, -9.81));
+                let found = if avx {
+                    // SAFETY: the CPU supports AVX (tested above).
+                    unsafe { chunk.grains_avx(kick, drift, medium) }
+                } else {
+                    chunk.grains_body(kick, drift, medium)
+                };
+                format!("{found:?} {grains:?} {p:?}")
+            };
+            let (avx, body) = (run(p.clone(), true), run(p, false));
+            assert_eq!(avx, body, "ellipses {ellipses}, broken {broken:?}");
+            let expected = format!("({:?}, ", broken);
+            assert!(avx.starts_with(&expected), "{}", &avx[..20]);
         }
-        let since = p.position.clone();
-        let run = |mut p: Particles, avx: bool| {
-            let mut grains = vec![Grain::default(); p.len()];
-            let (force, torque) = (p.force.clone(), p.torque.clone());
-            let (n, ellipses) = (p.len(), p.any_ellipse);
-            let mut chunk = GrainChunk {
-                acceleration: &mut p.acceleration,
-                angular_acceleration: &mut p.angular_acceleration,
-                velocity: &mut p.velocity,
-                omega: &mut p.omega,
-                position: &mut p.position,
-                angle: &mut p.angle,
-                ellipse: &mut p.ellipse,
-                grains: &mut grains,
-                inverse_mass: &p.inverse_mass,
-                inverse_inertia: &p.inverse_inertia,
-                shape: &p.shape,
-                bonded: &p.bonded,
-                ellipses,
-                base: 0,
-            };
-            let sums = |k: usize| (force[k], torque[k]);
-            let kick = Some((sums, 0.5e-4));
-            let drift = Some((1e-4, &since[..n], 1e-8));
-            let medium = Dry(Vector::new(0.3, -9.81));
-            let found = if avx {
-                // SAFETY: the CPU supports AVX (tested above).
-                unsafe { chunk.grains_avx(kick, drift, medium) }
-            } else {
-                chunk.grains_body(kick, drift, medium)
-            };
-            format!("{found:?} {grains:?} {p:?}")
-        };
-        assert_eq!(run(p.clone(), true), run(p, false));
     }
 }
