@@ -947,6 +947,26 @@ fn evaluate_chunk_body<const E: bool, H: History, L: PairLaws, R: Rolling>(
 }
 
 #[cfg(test)]
+impl World {
+    /// What the pair loop reads of this world, the springs advancing, the walls fixed
+    /// (for tests that run a pair loop on a world's state).
+    pub(crate) fn pair_context(&self) -> PairContext<'_> {
+        PairContext {
+            particles: &self.particles,
+            grains: &self.grains,
+            walls: &self.walls,
+            wall_material: &self.wall_material,
+            laws: &self.laws,
+            materials: self.materials.len(),
+            method: self.contact_method,
+            dt: self.dt,
+            advance: true,
+            drives: None,
+        }
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
     use crate::world::spec::{ParticleSpec, WallSpec};
@@ -1062,18 +1082,7 @@ mod tests {
             };
             let mut springs = vec![(); slots.len()];
             let mut out = vec![PairForce::default(); slots.len()];
-            let cx = PairContext {
-                particles: &w.particles,
-                grains: &w.grains,
-                walls: &w.walls,
-                wall_material: &w.wall_material,
-                laws: &w.laws,
-                materials: w.materials.len(),
-                method: w.contact_method,
-                dt: w.dt,
-                advance: true,
-                drives: None,
-            };
+            let cx = w.pair_context();
             let arrays = (
                 &mut slots[..],
                 chords,

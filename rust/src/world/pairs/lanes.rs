@@ -410,18 +410,7 @@ mod tests {
         let mut slots = w.pairs.clone();
         let (mut chords, mut springs) = (vec![NoChord; slots.len()], vec![(); slots.len()]);
         let mut out = vec![PairForce::default(); slots.len()];
-        let cx = PairContext {
-            particles: &w.particles,
-            grains: &w.grains,
-            walls: &w.walls,
-            wall_material: &w.wall_material,
-            laws: &w.laws,
-            materials: w.materials.len(),
-            method: w.contact_method,
-            dt: w.dt,
-            advance: true,
-            drives: None,
-        };
+        let cx = w.pair_context();
         let model = (Linear, NoRolling);
         let found = if lanes {
             let arrays = (&mut slots[..], &mut chords[..], &mut springs[..]);
