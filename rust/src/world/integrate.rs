@@ -443,6 +443,7 @@ impl GrainChunk<'_> {
 
     /// Grains `k..k + m` of the chunk, as a chunk of their own (in a scene without
     /// ellipses).
+    #[cfg(target_arch = "x86_64")]
     fn part(&mut self, k: usize, m: usize) -> GrainChunk<'_> {
         let r = k..k + m;
         GrainChunk {
@@ -558,26 +559,17 @@ fn four_grains<S: Fn(usize) -> (Vector, Real)>(
     (dt, since, limit): (Real, &[Vector], Real),
     field: Vector,
 ) -> Option<bool> {
+    use super::pairs::lanes::{array, xy, Xy};
     use std::arch::x86_64::*;
     let r = k..k + 4;
     if c.bonded[r.clone()].iter().any(|&b| b) {
         return None;
     }
     let (add, sub, mul) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
-    // Four consecutive `Vector`s (or `f64`s) of an array, x and y in a register each.
+    // Four consecutive `Vector`s of an array, x and y in a register each.
     let pairs = |v: &[Vector]| {
-        let v = &v[..4];
-        // SAFETY: four `Vector`s are eight contiguous `f64`s.
-        let (a, b) = unsafe {
-            let p = v.as_ptr() as *const f64;
-            (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(4)))
-        };
-        // [x0 y0 x2 y2] and [x1 y1 x3 y3], then the x's and the y's.
-        let (even, odd) = (
-            _mm256_permute2f128_pd::<0x20>(a, b),
-            _mm256_permute2f128_pd::<0x31>(a, b),
-        );
-        (_mm256_unpacklo_pd(even, odd), _mm256_unpackhi_pd(even, odd))
+        let Xy { x, y } = xy(std::array::from_fn(|q| &v[q]));
+        (x, y)
     };
     let scalars = |v: &[Real]| {
         let v = &v[..4];
@@ -594,12 +586,6 @@ fn four_grains<S: Fn(usize) -> (Vector, Real)>(
             _mm256_storeu_pd(p, _mm256_permute2f128_pd::<0x20>(even, odd));
             _mm256_storeu_pd(p.add(4), _mm256_permute2f128_pd::<0x31>(even, odd));
         }
-        out
-    };
-    let array = |v: __m256d| {
-        let mut out = [0.0; 4];
-        // SAFETY: `out` holds four `f64`s.
-        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), v) };
         out
     };
     let sums: [(Vector, Real); 4] = std::array::from_fn(|q| sums(k + q));

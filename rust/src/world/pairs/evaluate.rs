@@ -445,6 +445,8 @@ impl<const E: bool, H: History, L: PairLaws, R: Rolling> Response
 /// three-operand instructions drop most of the register copies of the SSE2 baseline,
 /// and since AVX has no fused multiply-add every operation is the same IEEE operation,
 /// so both copies give the same bits (as the chord kernel's, `contact::ellipse_ellipse`).
+/// In a plain disk scene the AVX copy takes its disk pairs four at a time
+/// (`pairs::lanes`), to the same bits.
 #[allow(clippy::too_many_arguments)] // reason: the pair arrays and the grains' sums, one call site
 pub fn evaluate_all<const E: bool, H: History, L: PairLaws, R: Rolling>(
     slots: &mut [PairSlot],

@@ -112,16 +112,16 @@ impl Law {
 
 /// Four vectors, their x components in one register and their y in another.
 #[derive(Clone, Copy)]
-struct Xy {
-    x: __m256d,
-    y: __m256d,
+pub(crate) struct Xy {
+    pub(crate) x: __m256d,
+    pub(crate) y: __m256d,
 }
 
 /// The vectors `v`, lane `k` from `v[k]` (two 16-byte loads into each half, then one
 /// unpack for the x and one for the y).
 #[inline]
 #[target_feature(enable = "avx")]
-fn xy(v: [&Vector; 4]) -> Xy {
+pub(crate) fn xy(v: [&Vector; 4]) -> Xy {
     let load = |v: &Vector| {
         // SAFETY: a `Vector` is two contiguous `f64`s.
         unsafe { _mm_loadu_pd(v.as_ptr()) }
@@ -151,7 +151,7 @@ fn lanes(a: [f64; 4]) -> __m256d {
 /// The lanes of `v` as an array.
 #[inline]
 #[target_feature(enable = "avx")]
-fn array(v: __m256d) -> [f64; 4] {
+pub(crate) fn array(v: __m256d) -> [f64; 4] {
     let mut a = [0.0; 4];
     // SAFETY: `a` holds four `f64`s.
     unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
