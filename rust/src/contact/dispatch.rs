@@ -172,9 +172,14 @@ pub fn pair_contact<R: Response>(
 
 /// The contact of ellipse `e` and `other`, listed in this order unless `swapped`: with
 /// a wall in closed form, with an ellipse or a disk (as its circle, the caller's if it
-/// keeps one, else built) by `method`, warm-started from `warm` (out of line: the pair
-/// loop's disk paths stay small).
-#[inline(never)]
+/// keeps one, else built) by `method`, warm-started from `warm`.
+/// NOTE: inlined, with the kernels' cheap rejections, into each call of the dispatcher,
+/// so that the pair loop of a scene with ellipses runs them in its own registers and,
+/// in its AVX copy, as AVX instructions, and takes their results without a store; a
+/// scene of disks compiles no call of it. Out of line (until 22 Dec 2026) it cost the
+/// 5,000-ellipse pile 9 % more instructions by the chord method and 12 % more by
+/// Perram–Wertheim (docs/performance.md, "Ellipse pairs").
+#[inline(always)]
 fn with_ellipse(
     e: &Ellipse,
     other: Side,

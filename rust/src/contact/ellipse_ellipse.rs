@@ -259,7 +259,12 @@ fn parameter_pair(u0: Vector, x1: Vector, x2: Vector, r_u: Real) -> Option<(Real
 /// replaces the full solve when it converges to two distinct crossings and the
 /// quartic, deflated by them, provably has no other real root; otherwise the full
 /// solve runs. Both give the same crossings to rounding.
-#[inline]
+///
+/// NOTE: inlined into every caller (the pair loop's, through the dispatcher, is the
+/// hot one), so that the rejections run in the caller's registers and, in the pair
+/// loop's AVX copy, are compiled for AVX; the kernel past them is out of line
+/// ([`chord_method`]).
+#[inline(always)]
 pub fn ellipse_ellipse(
     p: &Ellipse,
     q: &Ellipse,
@@ -288,7 +293,7 @@ static AVX: AtomicBool = AtomicBool::new(false);
 
 /// The chord method for a pair that passed the cheap rejections.
 /// NOTE: the kernel itself is out of line, so that the rejections, which most candidate
-/// pairs of a neighbour list end in, inline into the caller; this choice of its copy
+/// pairs of a neighbour list end in, stay small in the caller; this choice of its copy
 /// inlines there too (a call level less on every pair that reaches the kernel). On
 /// x86-64 CPUs with AVX its body is compiled for AVX too and that copy is taken: the
 /// three-operand instructions drop most of the register copies of the SSE2 baseline,

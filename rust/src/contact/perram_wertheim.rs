@@ -119,15 +119,18 @@ fn solve(qp: &[Real; 3], qq: &[Real; 3], mut rho: Real) -> Real {
 ///
 /// Cheap rejections first: bounding circles, then the support functions along the
 /// center line (`mu >= |r| / (h_p(r^) + h_q(r^))`, tested squared); a pair without
-/// `warm` takes the cold guess `rho = h_p(r^) / h_q(r^)`, exact for disks. `warm`: the pair's normal at the last
-/// step, whose guess `rho = h_p(n) / h_q(n)` is off by about one step's motion (1-3
-/// Newton steps instead of 4-6).
+/// `warm` takes the cold guess `rho = h_p(r^) / h_q(r^)`, exact for disks. `warm`: the
+/// pair's normal at the last step, whose guess `rho = h_p(n) / h_q(n)` is off by about
+/// one step's motion (1-3 Newton steps instead of 4-6).
 ///
 /// `Separated` when `mu >= 1`. A pair whose projections on the normal nest (one
 /// interval inside the other) may be one shape inside the other: the chord method's
 /// crossing count decides (`Contained`, or a contact); it never runs for a sane
 /// overlap. Coincident centers take the normal `+x`.
-#[inline]
+///
+/// NOTE: inlined into every caller, as [`ellipse_ellipse`]: the rejections then run in
+/// the pair loop's registers (and its AVX copy's instructions).
+#[inline(always)]
 pub fn perram_wertheim(p: &Ellipse, q: &Ellipse, warm: Option<Vector>) -> Proximity {
     let r = q.center - p.center;
     let d2 = r.norm_squared();
@@ -180,7 +183,7 @@ fn pw_contact(p: &Ellipse, q: &Ellipse, r: Vector, rho: Real) -> Proximity {
     if overlap <= 0.0 {
         return Proximity::Separated;
     }
-    if rn <= (hp - hq).abs() && ellipse_ellipse(p, q, None) == Proximity::Contained {
+    if rn <= (hp - hq).abs() && contained(p, q) {
         return Proximity::Contained;
     }
     let mu = rn / (hp + hq);
@@ -191,6 +194,14 @@ fn pw_contact(p: &Ellipse, q: &Ellipse, r: Vector, rho: Real) -> Proximity {
         normal,
         point: (from_p + from_q) * 0.5,
     })
+}
+
+/// Whether one of `p`, `q` lies inside the other, by the chord method's crossing count
+/// (out of line: it never runs for a sane overlap).
+#[cold]
+#[inline(never)]
+fn contained(p: &Ellipse, q: &Ellipse) -> bool {
+    ellipse_ellipse(p, q, None) == Proximity::Contained
 }
 
 #[cfg(test)]
