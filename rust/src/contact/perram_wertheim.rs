@@ -71,6 +71,7 @@ fn stationarity(qp: &[Real; 3], qq: &[Real; 3], rho: Real) -> (Real, Real) {
 /// (`R > 0` below the root, `< 0` above it; `R` may rise before it falls, so a step
 /// the wrong way leaves the bracket too): a step leaving the bracket is replaced by
 /// bisection, or by doubling `rho` while the bracket is unbounded above.
+#[inline(always)]
 fn solve(qp: &[Real; 3], qq: &[Real; 3], mut rho: Real) -> Real {
     let (mut lo, mut hi) = (0.0, Real::INFINITY);
     for _ in 0..MAX_STEPS {
@@ -160,9 +161,37 @@ pub fn perram_wertheim(p: &Ellipse, q: &Ellipse, warm: Option<Vector>) -> Proxim
 }
 
 /// The PW contact of a pair that passed the cheap rejections (`r = c_q - c_p`), from
-/// the guess `rho`. NOTE: out of line, so that the rejections inline into the caller.
-#[inline(never)]
+/// the guess `rho`. NOTE: out of line, so that the rejections inline into the caller,
+/// in two copies as the chord kernel (`contact::ellipse_ellipse`): on x86-64 CPUs with
+/// AVX the copy compiled for AVX, with the same IEEE operations (so the same bits) and
+/// fewer register copies.
+#[inline(always)]
 fn pw_contact(p: &Ellipse, q: &Ellipse, r: Vector, rho: Real) -> Proximity {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX (detected just above).
+        return unsafe { pw_contact_avx(p, q, r, rho) };
+    }
+    pw_contact_baseline(p, q, r, rho)
+}
+
+/// [`pw_body`] for the target's baseline.
+#[inline(never)]
+fn pw_contact_baseline(p: &Ellipse, q: &Ellipse, r: Vector, rho: Real) -> Proximity {
+    pw_body(p, q, r, rho)
+}
+
+/// [`pw_body`] compiled for AVX (see [`pw_contact`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline(never)]
+fn pw_contact_avx(p: &Ellipse, q: &Ellipse, r: Vector, rho: Real) -> Proximity {
+    pw_body(p, q, r, rho)
+}
+
+/// The body of [`pw_contact`].
+#[inline(always)]
+fn pw_body(p: &Ellipse, q: &Ellipse, r: Vector, rho: Real) -> Proximity {
     let (mp, mq) = (adjugate_inverse_shape(p, r), adjugate_inverse_shape(q, r));
     let (kp, kq) = (r.dot(&mp), r.dot(&mq));
     let (dp, dq) = (p.a * p.a * p.b * p.b, q.a * q.a * q.b * q.b);
@@ -349,6 +378,48 @@ mod tests {
         assert!((back.overlap - cold.overlap).abs() < 1e-15);
         assert!((back.normal + cold.normal).norm() < 1e-15);
         assert!((back.point - cold.point).norm() < 1e-15);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx_copy_gives_the_same_bits() {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            return;
+        }
+        // Pairs from apart to crossed (aspect 1-6), cold and warm-started from a
+        // slightly turned normal.
+        let mut s = 2468u64;
+        let mut uniform = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as Real / (1u64 << 53) as Real
+        };
+        let mut touching = 0;
+        for _ in 0..20_000 {
+            let b = 0.2 + uniform();
+            let p = ell(0.0, 0.0, b * (1.0 + 5.0 * uniform()), b, 7.0 * uniform());
+            let q0 = ell(
+                0.0,
+                0.0,
+                0.5 + uniform(),
+                0.3 + 0.3 * uniform(),
+                7.0 * uniform(),
+            );
+            let u = crate::math::unit(7.0 * uniform());
+            let reach = p.support(u) + q0.support(u);
+            let c = p.center + u * (reach * (1.1 - 0.6 * uniform()));
+            let q = Ellipse::new_unchecked(c, q0.a, q0.b, q0.axis);
+            let r = q.center - p.center;
+            for n in [u, crate::math::unit(7.0 * uniform())] {
+                let rho = p.support(n) / q.support(n);
+                let body = pw_body(&p, &q, r, rho);
+                // SAFETY: AVX was detected above.
+                assert_eq!(unsafe { pw_contact_avx(&p, &q, r, rho) }, body);
+                touching += usize::from(matches!(body, Proximity::Touching(_)));
+            }
+        }
+        assert!(touching > 10_000, "{touching}");
     }
 
     #[test]
