@@ -18,6 +18,18 @@ pub fn unit(angle: Real) -> Vector {
     Vector::new(c, s)
 }
 
+/// Uniform numbers in [0, 1) from a 64-bit LCG seeded with `seed` (the tests' random
+/// scenes and pairs).
+#[cfg(test)]
+pub(crate) fn uniform_stream(mut seed: u64) -> impl FnMut() -> Real {
+    move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as Real / (1u64 << 53) as Real
+    }
+}
+
 /// The 2D cross product (z component of `a x b`): `a.x b.y - a.y b.x`.
 #[inline]
 pub fn cross(a: Vector, b: Vector) -> Real {

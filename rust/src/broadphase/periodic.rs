@@ -144,13 +144,7 @@ mod tests {
         // A loose random layer in a box of 5 cells, and one 2 cells wide (each column
         // then has one neighbour column, on both sides).
         for (length, count) in [(0.1, 60), (0.045, 25)] {
-            let mut state = 12345_u64;
-            let mut uniform = || {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (state >> 11) as Real / (1u64 << 53) as Real
-            };
+            let mut uniform = crate::math::uniform_stream(12345);
             let position: Vec<Vector> = (0..count)
                 .map(|_| Vector::new(-0.03 + length * uniform(), 0.05 * uniform()))
                 .collect();

@@ -516,17 +516,8 @@ fn four_crossing_fallback(frame: &Frame, p: &Ellipse, r: &[Real; 4]) -> (Real, R
 mod tests {
     use super::super::perram_wertheim;
     use super::*;
+    use crate::math::uniform_stream;
     use crate::shape::Disk;
-
-    /// Uniform numbers in [0, 1) from a 64-bit LCG seeded with `seed`.
-    fn uniform_stream(mut s: u64) -> impl FnMut() -> Real {
-        move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        }
-    }
 
     fn ell(x: Real, y: Real, a: Real, b: Real, angle: Real) -> Ellipse {
         Ellipse::new(Vector::new(x, y), a, b, angle).unwrap()
@@ -723,9 +714,7 @@ mod tests {
                 0.3 + 0.3 * uniform(),
                 7.0 * uniform(),
             );
-            let reach = p.support(u) + q0.support(u);
-            let c = p.center + u * (reach * (1.0 - 0.5 * uniform() * uniform()));
-            let q = Ellipse::new_unchecked(c, q0.a, q0.b, q0.axis);
+            let q = crate::contact::placed(&p, &q0, u, 1.0 - 0.5 * uniform() * uniform());
             let cold = chord_body(&p, &q, None);
             // SAFETY: AVX was detected above.
             assert_eq!(unsafe { chord_method_avx(&p, &q, None) }, cold);
@@ -755,9 +744,7 @@ mod tests {
             let p = ell(0.3, -0.1, bp * (1.0 + 3.0 * uniform()), bp, 7.0 * uniform());
             let q0 = ell(0.0, 0.0, bq * (1.0 + 3.0 * uniform()), bq, 7.0 * uniform());
             let u = crate::math::unit(7.0 * uniform());
-            let reach = p.support(u) + q0.support(u);
-            let c = p.center + u * (reach * (0.6 + 0.4 * uniform()));
-            let q = Ellipse::new_unchecked(c, q0.a, q0.b, q0.axis);
+            let q = crate::contact::placed(&p, &q0, u, 0.6 + 0.4 * uniform());
             let o = Offset::new(&p, &q, q.center - p.center);
             let across = o.separated_across(&p, &q);
             // Scaled by powers of 2 to the ends of the valid sizes: the same answer (no

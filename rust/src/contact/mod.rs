@@ -33,6 +33,17 @@ pub use ellipse_wall::ellipse_wall;
 pub use perram_wertheim::perram_wertheim;
 
 use crate::math::{Real, Vector};
+#[cfg(test)]
+use crate::shape::Ellipse;
+
+/// `q`'s shape placed along the unit vector `u` from `p`'s center, at `fraction` of the
+/// two supports' sum along `u` (1: just touching along the center line, less: crossed);
+/// the tests' random pairs near contact.
+#[cfg(test)]
+pub(crate) fn placed(p: &Ellipse, q: &Ellipse, u: Vector, fraction: Real) -> Ellipse {
+    let reach = p.support(u) + q.support(u);
+    Ellipse::new_unchecked(p.center + u * (reach * fraction), q.a, q.b, q.axis)
+}
 
 /// A contact between two shapes (see the module doc for the conventions).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -388,13 +388,7 @@ mod tests {
         }
         // Pairs from apart to crossed (aspect 1-6), cold and warm-started from a
         // slightly turned normal.
-        let mut s = 2468u64;
-        let mut uniform = move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as Real / (1u64 << 53) as Real
-        };
+        let mut uniform = crate::math::uniform_stream(2468);
         let mut touching = 0;
         for _ in 0..20_000 {
             let b = 0.2 + uniform();
@@ -407,9 +401,7 @@ mod tests {
                 7.0 * uniform(),
             );
             let u = crate::math::unit(7.0 * uniform());
-            let reach = p.support(u) + q0.support(u);
-            let c = p.center + u * (reach * (1.1 - 0.6 * uniform()));
-            let q = Ellipse::new_unchecked(c, q0.a, q0.b, q0.axis);
+            let q = crate::contact::placed(&p, &q0, u, 1.1 - 0.6 * uniform());
             let r = q.center - p.center;
             for n in [u, crate::math::unit(7.0 * uniform())] {
                 let rho = p.support(n) / q.support(n);

@@ -663,13 +663,8 @@ mod tests {
             return;
         }
         for (ellipses, broken) in [(true, None), (false, None), (false, Some(13))] {
-            let mut seed = 7u64;
-            let mut uniform = move || {
-                seed = seed
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (seed >> 11) as Real / (1u64 << 53) as Real - 0.5
-            };
+            let mut stream = crate::math::uniform_stream(7);
+            let mut uniform = move || stream() - 0.5;
             let list: Vec<ParticleSpec> = (0..42)
                 .map(|k| {
                     let x = Vector::new(0.03 * k as Real, 0.01 * uniform());

@@ -361,13 +361,8 @@ mod tests {
     /// floor, its grains then jostled (so that pairs come into touch, leave it and
     /// slide), and with `contained` one grain moved onto another.
     fn jostled(materials: usize, contained: bool) -> World {
-        let mut seed = 3u64;
-        let mut uniform = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as Real / (1u64 << 53) as Real - 0.5
-        };
+        let mut stream = crate::math::uniform_stream(3);
+        let mut uniform = move || stream() - 0.5;
         let list: Vec<ParticleSpec> = (0..80)
             .map(|k| {
                 let x = Vector::new(0.021 * (k % 10) as Real, 0.011 + 0.02 * (k / 10) as Real);
