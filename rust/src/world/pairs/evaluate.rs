@@ -435,7 +435,7 @@ impl<const E: bool, H: History, L: PairLaws, R: Rolling> Response
 
 /// Evaluates every pair in order (`evaluate`) and sums the forces and torques onto
 /// the grains, each pair's added as soon as it is computed: the serial step's one pass
-/// over the pairs, the same terms in the same order as [`Incidence::sum`] gathers them.
+/// over the pairs, the same terms in the same order as [`Incidence::sums`] gathers them.
 /// Returns the first pair found contained, if any. `chords` are the pairs' chord
 /// histories (one per pair: `Chords::arrays_mut`), `springs` their rolling
 /// springs for `rolling` (see [`evaluate`]). With `E`, each pair's energy accounting is
